@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.25)
+project(counterswarm VERSION 0.1.0 LANGUAGES CXX)
+
+# C++20 everywhere; libtorch 1.13's headers compile under C++20 with g++ 12.
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(COUNTERSWARM_WITH_TORCH "Build nn/ and rl/ (needs libtorch-dev)" ON)
+option(COUNTERSWARM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+option(COUNTERSWARM_NATIVE "Tune for the build machine (-march=native)" OFF)
+
+include(cmake/CounterswarmHelpers.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
+if(COUNTERSWARM_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()
+
+enable_testing()
+
+# Source root on the include path: includes read "counterswarm/physics/...".
+set(COUNTERSWARM_SRC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
+add_compile_definitions(
+  COUNTERSWARM_VERSION="${PROJECT_VERSION}"
+  COUNTERSWARM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Layers, bottom to top (DESIGN.md §2). A module may link only modules listed before it.
+foreach(module common math io physics control world comms env baselines)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/counterswarm/${module}/CMakeLists.txt)
+    add_subdirectory(src/counterswarm/${module})
+  endif()
+endforeach()
+if(COUNTERSWARM_WITH_TORCH)
+  foreach(module nn rl)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/counterswarm/${module}/CMakeLists.txt)
+      add_subdirectory(src/counterswarm/${module})
+    endif()
+  endforeach()
+endif()
+
+add_subdirectory(bench)
+add_subdirectory(apps/counterswarm)
+add_subdirectory(tests)

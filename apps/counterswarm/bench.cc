@@ -1,0 +1,28 @@
+// `counterswarm bench NAME [-- google-benchmark flags]`: throughput figures of the
+// simulators and trainers (bench/). Every suite in bench/ becomes one subcommand.
+#include "bench_registry.h"
+#include "command.h"
+
+namespace counterswarm::app {
+namespace {
+
+void SetupBench(CLI::App& bench) {
+  bench.require_subcommand(1);
+  for (const auto& suite : counterswarm::bench::Suites()) {
+    CLI::App* sub = bench.add_subcommand(suite.name, suite.description);
+    auto args = std::make_shared<std::vector<std::string>>();
+    sub->add_option("benchmark_flags", *args,
+                    "Google Benchmark flags after --, e.g. -- --benchmark_format=json "
+                    "--benchmark_filter=Cascade --benchmark_out=bench.json");
+    const std::string name = suite.name;
+    sub->callback([name, args] {
+      const int rc = counterswarm::bench::RunSuite(name, *args);
+      if (rc != 0) throw CLI::RuntimeError(rc);
+    });
+  }
+}
+
+RegisterCommand bench_command("", "bench", "Throughput benchmarks (Google Benchmark)", SetupBench);
+
+}  // namespace
+}  // namespace counterswarm::app

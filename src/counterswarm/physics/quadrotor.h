@@ -1,0 +1,82 @@
+// Quadrotor model (constant per run) and state (changes every substep), MuJoCo/Drake style:
+// many QuadrotorState per QuadrotorParams is how batches and threads work.
+//
+// Frames (docs/frames.md): world W is ENU, z up, gravity (0, 0, -g); body B is FLU
+// (x forward, y left, z up). Quaternions are w-first (Eigen stores x,y,z,w internally but
+// constructs w-first). Rotor order is QuadX as in AirSim/PX4:
+//   0 front-right (CCW), 1 rear-left (CCW), 2 front-left (CW), 3 rear-right (CW)
+// viewed from above; spin direction decides the sign of the reaction torque about z.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace counterswarm::physics {
+
+inline constexpr int kNumRotors = 4;
+
+/// How the normalised motor signal u in [0, 1] maps to thrust.
+enum class ThrustModel {
+  kLinear,     // thrust = u * max_thrust (AirSim's model); torque likewise linear
+  kQuadratic,  // rotor speed = u * max_rpm; thrust = kf * rpm^2 (physical rotor law)
+};
+
+/// One rotor: position in the body frame, spin direction, thrust and torque limits.
+struct Rotor {
+  Eigen::Vector3d p_BR = Eigen::Vector3d::Zero();  // m, rotor hub in body frame
+  int spin = 1;              // +1: counter-clockwise seen from above (reaction torque -z)
+  double max_thrust_n = 0;   // N at u = 1
+  double max_torque_nm = 0;  // N·m reaction torque at u = 1
+  double max_rpm = 0;        // rev/min at u = 1
+};
+
+/// Constant description of one airframe (loaded from data/airframes/*.toml).
+struct QuadrotorParams {
+  std::string name = "generic_quad";
+  double mass_kg = 1.0;
+  Eigen::Matrix3d I_B = Eigen::Matrix3d::Identity();  // kg·m², inertia about CG, body frame
+  std::array<Rotor, kNumRotors> rotors{};
+  ThrustModel thrust_model = ThrustModel::kLinear;
+  double motor_tau_s = 0.005;  // s, first-order motor lag time constant
+  // Quadratic drag: F = -0.5 rho Cd A |v| v per body axis (see physics/aero.h).
+  double air_density = 1.225;                                 // kg/m³
+  Eigen::Vector3d drag_area_B{0.0044, 0.0072, 0.0198};        // m², projected face areas
+  double linear_drag_coefficient = 0.325;                     // Cd of the body box
+  double angular_drag_coefficient = 0.325;                    // Cd for rotational drag
+  Eigen::Vector3d body_box_B{0.18, 0.11, 0.04};               // m, body box size (x, y, z)
+  double collision_radius_m = 0.25;                           // m, bounding sphere for contacts
+  double gravity = 9.81;                                      // m/s²
+};
+
+/// Everything that changes during a flight. Plain data: copy it to save/restore.
+struct QuadrotorState {
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();   // m, CG position in W
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();   // m/s, CG velocity in W
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();  // attitude (body -> world)
+  Eigen::Vector3d w_WB_B = Eigen::Vector3d::Zero(); // rad/s, body rates in B
+  std::array<double, kNumRotors> motor = {0, 0, 0, 0};  // actual normalised motor output
+  bool landed = true;     // resting on ground or a box top (no jitter, no sinking)
+  bool crashed = false;   // a crash happened (sticky until reset)
+  bool invalid = false;   // NaN/Inf was detected; the state was frozen, not propagated
+  double time_s = 0.0;    // s, simulated time
+};
+
+/// Per-rotor motor command ("PWM"), normalised to [0, 1]; out-of-range values are
+/// clamped, NaN/Inf entries are treated as 0 and counted (see StepQuadrotor).
+struct MotorCommand {
+  std::array<double, kNumRotors> u = {0, 0, 0, 0};
+};
+
+/// A contact or crash event of one substep.
+struct ContactEvent {
+  enum class Kind { kNone, kGroundTouch, kBoxTouch, kCrash, kOutOfBounds };
+  Kind kind = Kind::kNone;
+  double impact_speed_mps = 0.0;  // m/s, speed along the contact normal at impact
+  int box_index = -1;             // which box, for kBoxTouch / kCrash on a box
+};
+
+}  // namespace counterswarm::physics

@@ -1,0 +1,26 @@
+#include "counterswarm/io/run_dir.h"
+
+#include <gtest/gtest.h>
+
+#include "counterswarm/io/atomic_file.h"
+#include "test_dir.h"
+
+namespace counterswarm::io {
+namespace {
+
+TEST(RunDir, WritesConfigAndMeta) {
+  testing::TempDir dir;
+  RunDir run(dir.path() / "run", "seed = 1\n", "counterswarm fly --seed 1");
+  EXPECT_TRUE(std::filesystem::is_directory(run.checkpoints()));
+  EXPECT_TRUE(std::filesystem::is_directory(run.replays()));
+  EXPECT_EQ(ReadFile(run.root() / "config.toml"), "seed = 1\n");
+  run.Finish({{"crashes", 0}});
+  const auto meta = nlohmann::json::parse(ReadFile(run.root() / "meta.json"));
+  EXPECT_EQ(meta["command_line"], "counterswarm fly --seed 1");
+  EXPECT_EQ(meta["version"], COUNTERSWARM_VERSION);
+  EXPECT_TRUE(meta.contains("end_time"));
+  EXPECT_EQ(meta["summary"]["crashes"], 0);
+}
+
+}  // namespace
+}  // namespace counterswarm::io
