@@ -5,7 +5,10 @@
 // (x forward, y left, z up). Quaternions are w-first (Eigen stores x,y,z,w internally but
 // constructs w-first). Rotor order is QuadX as in AirSim/PX4:
 //   0 front-right (CCW), 1 rear-left (CCW), 2 front-left (CW), 3 rear-right (CW)
-// viewed from above; spin direction decides the sign of the reaction torque about z.
+// viewed from above; spin direction decides the sign of the reaction torque about z: a
+// CCW rotor pushes the body clockwise (-z), so speeding up rotors 2 and 3 yaws left (+z).
+// A default-constructed QuadrotorParams has no thrust; get real ones from
+// physics/airframe.h (LoadAirframeByName("generic_quad") or GenericQuad()).
 #pragma once
 
 #include <array>
@@ -42,13 +45,16 @@ struct QuadrotorParams {
   std::array<Rotor, kNumRotors> rotors{};
   ThrustModel thrust_model = ThrustModel::kLinear;
   double motor_tau_s = 0.005;  // s, first-order motor lag time constant
-  // Quadratic drag: F = -0.5 rho Cd A |v| v per body axis (see physics/aero.h).
+  // Quadratic drag (physics/aero.h): F_i = -0.5 rho Cd A_i |v_i| v_i per body axis i, with
+  // v the air-relative velocity in B; tau_i = -angular_drag_B_i |w_i| w_i.
   double air_density = 1.225;                                 // kg/m³
-  Eigen::Vector3d drag_area_B{0.0044, 0.0072, 0.0198};        // m², projected face areas
-  double linear_drag_coefficient = 0.325;                     // Cd of the body box
-  double angular_drag_coefficient = 0.325;                    // Cd for rotational drag
+  Eigen::Vector3d drag_area_B{0.0044, 0.0072, 0.0198};        // m², projected areas seen along x, y, z
+  double linear_drag_coefficient = 0.325;                     // Cd of the body box (AirSim: 1.3 / 4)
+  double angular_drag_coefficient = 0.325;                    // Cd used to derive angular_drag_B
+  Eigen::Vector3d angular_drag_B{1.4e-4, 1.4e-4, 2.0e-5};     // N·m·s², rotational drag per axis
   Eigen::Vector3d body_box_B{0.18, 0.11, 0.04};               // m, body box size (x, y, z)
-  double collision_radius_m = 0.25;                           // m, bounding sphere for contacts
+  double collision_radius_m = 0.25;                           // m, bounding sphere for box contacts
+  double ground_clearance_m = 0.02;                           // m, CG height above a surface when resting
   double gravity = 9.81;                                      // m/s²
 };
 
@@ -66,17 +72,35 @@ struct QuadrotorState {
 };
 
 /// Per-rotor motor command ("PWM"), normalised to [0, 1]; out-of-range values are
-/// clamped, NaN/Inf entries are treated as 0 and counted (see StepQuadrotor).
+/// clamped to [0, 1], NaN/Inf entries are replaced by 0 (motor off) and counted (the
+/// return value of StepQuadrotor); neither ever reaches the state.
 struct MotorCommand {
   std::array<double, kNumRotors> u = {0, 0, 0, 0};
 };
 
 /// A contact or crash event of one substep.
 struct ContactEvent {
+  /// Ordered by severity: a tick reports the most severe event of its substeps.
   enum class Kind { kNone, kGroundTouch, kBoxTouch, kCrash, kOutOfBounds };
   Kind kind = Kind::kNone;
   double impact_speed_mps = 0.0;  // m/s, speed along the contact normal at impact
-  int box_index = -1;             // which box, for kBoxTouch / kCrash on a box
+  int box_index = -1;             // which box, for kBoxTouch / kCrash on a box (-1: ground)
 };
+
+/// Normalised signal -> thrust fraction of max_thrust_n: u (linear) or u^2 (quadratic).
+inline double ThrustFraction(ThrustModel model, double u) {
+  return model == ThrustModel::kLinear ? u : u * u;
+}
+
+/// Motor signal at which the four rotors together carry the weight (level hover), in [0, 1]
+/// only when the airframe can hover; 0.587 for the generic quad's linear model.
+double HoverSignal(const QuadrotorParams& params);
+
+/// Sum of max_thrust_n over the rotors divided by the weight (thrust-to-weight ratio).
+double ThrustToWeight(const QuadrotorParams& params);
+
+/// Deterministic 64-bit hash of every field of a state (bit patterns of the doubles), for
+/// determinism tests and replay divergence checks.
+uint64_t StateHash(const QuadrotorState& state);
 
 }  // namespace counterswarm::physics

@@ -1,0 +1,2 @@
+// Compiles every public control header on its own (include hygiene).
+#include "counterswarm/control/cascade.h"

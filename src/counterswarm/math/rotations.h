@@ -1,0 +1,91 @@
+// Rotation helpers shared by physics and control (docs/frames.md).
+//
+// Conventions: world frame W is ENU (x east, y north, z up), body frame B is FLU (x forward,
+// y left, z up). Quaternions are w-first (Eigen::Quaterniond(w, x, y, z)) and q_WB maps
+// body vectors into the world: v_W = q_WB * v_B. Euler angles are intrinsic Z-Y-X
+// (yaw about z, then pitch about the new y, then roll about the new x), all right-handed:
+// positive roll lowers the right side, positive pitch lowers the nose (y points left, so a
+// right-handed turn about y tips x down), positive yaw turns the nose to the left (CCW
+// seen from above). These are the ROS REP-103 conventions.
+#pragma once
+
+#include <cmath>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace counterswarm::math {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+/// Wraps an angle to (-pi, pi], rad.
+inline double WrapAngle(double a) {
+  a = std::remainder(a, 2.0 * kPi);
+  return a <= -kPi ? a + 2.0 * kPi : a;
+}
+
+/// Quaternion from intrinsic Z-Y-X Euler angles (roll, pitch, yaw), rad.
+inline Eigen::Quaterniond QuatFromEuler(double roll, double pitch, double yaw) {
+  const double cr = std::cos(0.5 * roll), sr = std::sin(0.5 * roll);
+  const double cp = std::cos(0.5 * pitch), sp = std::sin(0.5 * pitch);
+  const double cy = std::cos(0.5 * yaw), sy = std::sin(0.5 * yaw);
+  return Eigen::Quaterniond(cr * cp * cy + sr * sp * sy,   // w
+                            sr * cp * cy - cr * sp * sy,   // x
+                            cr * sp * cy + sr * cp * sy,   // y
+                            cr * cp * sy - sr * sp * cy);  // z
+}
+
+/// Intrinsic Z-Y-X Euler angles (roll, pitch, yaw) of a unit quaternion, rad; pitch in
+/// [-pi/2, pi/2], roll and yaw in (-pi, pi].
+inline Eigen::Vector3d EulerFromQuat(const Eigen::Quaterniond& q) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  double s = 2.0 * (w * y - z * x);
+  s = s > 1.0 ? 1.0 : (s < -1.0 ? -1.0 : s);
+  const double pitch = std::asin(s);
+  const double yaw = std::atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z));
+  return {roll, pitch, yaw};
+}
+
+/// Heading (yaw) of a unit quaternion, rad in (-pi, pi]: the angle of the body x axis
+/// projected onto the world xy plane.
+inline double YawOf(const Eigen::Quaterniond& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
+                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+
+/// Quaternion of a pure yaw rotation about world z, rad.
+inline Eigen::Quaterniond QuatFromYaw(double yaw) {
+  return Eigen::Quaterniond(std::cos(0.5 * yaw), 0.0, 0.0, std::sin(0.5 * yaw));
+}
+
+/// Integrates q by body rates w_B over dt with the exact exponential map of a constant
+/// rate (q <- q * exp(w_B dt / 2)) and renormalises; stable for any |w| dt.
+inline Eigen::Quaterniond IntegrateBodyRates(const Eigen::Quaterniond& q,
+                                             const Eigen::Vector3d& w_B, double dt) {
+  const double angle = w_B.norm() * dt;
+  Eigen::Quaterniond dq;
+  if (angle < 1e-8) {
+    dq = Eigen::Quaterniond(1.0, 0.5 * dt * w_B.x(), 0.5 * dt * w_B.y(), 0.5 * dt * w_B.z());
+  } else {
+    const double s = std::sin(0.5 * angle) / w_B.norm();
+    dq = Eigen::Quaterniond(std::cos(0.5 * angle), s * w_B.x(), s * w_B.y(), s * w_B.z());
+  }
+  Eigen::Quaterniond out = q * dq;
+  out.normalize();
+  return out;
+}
+
+/// Rotation vector (axis * angle, rad) of the shortest rotation that takes q_from to
+/// q_to, expressed in the frame of q_from: q_to = q_from * exp(result / 2).
+inline Eigen::Vector3d RotationError(const Eigen::Quaterniond& q_from,
+                                     const Eigen::Quaterniond& q_to) {
+  Eigen::Quaterniond e = q_from.conjugate() * q_to;
+  if (e.w() < 0) e.coeffs() = -e.coeffs();  // shortest way round
+  const double vn = e.vec().norm();
+  if (vn < 1e-12) return 2.0 * e.vec();
+  const double angle = 2.0 * std::atan2(vn, e.w());
+  return e.vec() * (angle / vn);
+}
+
+}  // namespace counterswarm::math
