@@ -1,0 +1,3 @@
+cs_library(NAME baselines
+  SOURCES intercept.cc
+  DEPS cs_common cs_env_perimeter)
