@@ -1,0 +1,63 @@
+// Maps: named recipes that turn a few config numbers into a physics::Scene.
+//
+//   empty   flat ground at ground_z_m, world bounds, no obstacles.
+//   blocks  the empty map plus a seeded field of axis-aligned boxes standing on the ground
+//           inside the square |x|, |y| <= field_half_extent_m. No box comes closer than
+//           clear_radius_m (horizontal distance from the origin to the box) so the spawn
+//           area around the origin stays free, and boxes keep min_gap_m between each other
+//           so there are corridors to fly through. Same seed -> the same boxes, bit for bit
+//           (counterswarm::Rng, rejection sampling in a fixed order).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "counterswarm/physics/scene.h"
+
+namespace counterswarm::world {
+
+/// Which map to build and its knobs ([map] in the settings file).
+struct MapConfig {
+  std::string name = "blocks";  // "empty" or "blocks"
+  uint64_t seed = 1;            // seed of the block field (blocks map only)
+  int num_blocks = 24;          // boxes to place; 24 gives a field that is busy but passable
+  double field_half_extent_m = 40.0;  // m, boxes lie inside |x|,|y| <= this
+  double clear_radius_m = 15.0;       // m, no box closer to the origin (spawn area)
+  std::array<double, 2> block_size_m = {2.0, 6.0};     // m, [min, max] side length (x and y)
+  std::array<double, 2> block_height_m = {4.0, 14.0};  // m, [min, max] height above ground
+  double min_gap_m = 2.0;       // m, free space between any two boxes
+  double ground_z_m = 0.0;      // m, ground plane height
+  std::array<double, 3> bounds_min_m = {-100.0, -100.0, -5.0};  // m, world bounds (crash
+  std::array<double, 3> bounds_max_m = {100.0, 100.0, 80.0};    // when left); min==max: off
+  double restitution = 0.2;     // ground/box normal restitution (0 plastic .. 1 elastic)
+  double friction = 0.6;        // Coulomb friction coefficient of ground and boxes
+
+  template <class V>
+  void Visit(V& v) {
+    v("name", name);
+    v("seed", seed);
+    v("num_blocks", num_blocks);
+    v("field_half_extent_m", field_half_extent_m);
+    v("clear_radius_m", clear_radius_m);
+    v("block_size_m", block_size_m);
+    v("block_height_m", block_height_m);
+    v("min_gap_m", min_gap_m);
+    v("ground_z_m", ground_z_m);
+    v("bounds_min_m", bounds_min_m);
+    v("bounds_max_m", bounds_max_m);
+    v("restitution", restitution);
+    v("friction", friction);
+  }
+  /// Throws Error naming the key for unknown map names or inconsistent ranges.
+  void Validate() const;
+};
+
+/// Builds the scene of `config` (validated first). Throws Error when the blocks cannot be
+/// placed (field too small for num_blocks with the requested gaps).
+physics::Scene BuildMap(const MapConfig& config);
+
+/// Horizontal (xy) distance from point (x, y) to the footprint of `box` (0 inside).
+double HorizontalDistanceToBox(const physics::Box& box, double x, double y);
+
+}  // namespace counterswarm::world

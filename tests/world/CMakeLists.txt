@@ -1,0 +1,5 @@
+cs_test(NAME world_maps SOURCES maps_test.cc DEPS cs_world)
+cs_test(NAME world_camera SOURCES camera_test.cc DEPS cs_world)
+cs_test(NAME world_png SOURCES png_test.cc DEPS cs_world)
+cs_test(NAME world_mission SOURCES mission_test.cc DEPS cs_world)
+target_compile_definitions(test_world_mission PRIVATE CS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
