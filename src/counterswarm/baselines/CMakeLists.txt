@@ -1,3 +1,3 @@
 cs_library(NAME baselines
-  SOURCES intercept.cc
+  SOURCES assignment.cc intercept.cc perimeter_baselines.cc
   DEPS cs_common cs_env_perimeter)

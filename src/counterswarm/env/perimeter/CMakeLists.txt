@@ -1,4 +1,4 @@
-# Sources are added as they land (headers of the contract first).
 cs_library(NAME env_perimeter
-  SOURCES perimeter_config.cc
+  SOURCES perimeter_config.cc spatial_hash.cc perimeter_arena.cc perimeter_batch.cc
+          perimeter_replay.cc
   DEPS cs_common cs_io)

@@ -159,7 +159,6 @@ class PerimeterArena {
   void MoveAttackers();
   void UpdateAttackerVelocities();
   void ResolveInterdictions(StepResult* result);
-  void WriteDefenderObservation(int i, const PerimeterObsView& out, const TeammateLinks* links);
 
   PerimeterConfig config_;
   PerimeterSpec spec_;
@@ -193,8 +192,7 @@ class PerimeterArena {
   SpatialHash def_grid_;   // defenders, cell = interaction radius (interdiction / swerve)
   SpatialHash sense_def_;  // defenders, cell = sensing radius
   SpatialHash sense_att_;  // live attackers, cell = sensing radius
-  std::vector<float> near_d2_;
-  std::vector<int> near_idx_;
+  std::vector<uint64_t> near_key_;  // (max(D, A)) sort keys: distance² bits << 32 | index
 };
 
 }  // namespace counterswarm::env::perimeter

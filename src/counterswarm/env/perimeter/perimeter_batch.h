@@ -79,6 +79,7 @@ class PerimeterBatch {
 
  private:
   void CheckBuffers(const PerimeterBuffers& out) const;
+  void StepEnv(int e, const float* actions, const PerimeterBuffers& out);
   PerimeterObsView View(const PerimeterBuffers& out, int e, bool final_obs) const;
 
   PerimeterConfig config_;

@@ -90,7 +90,7 @@ struct PerimeterAttackerConfig {
   // swerve: attackers react to the nearest defender closer than this, m.
   double swerve_radius_m = 2.0;
   // swerve: weight of the repulsion against the unit vector to the centre (0 = straight).
-  double swerve_gain = 1.0;
+  double swerve_gain = 2.0;
 
   template <class V>
   void Visit(V& v) {
@@ -115,7 +115,7 @@ struct PerimeterConfig {
   double max_speed_mps = 1.0;
   // Radius of the sensitive region around the origin, m. A live attacker at distance
   // <= region_radius_m from the origin ends the episode as a loss. (calibrated)
-  double region_radius_m = 2.0;
+  double region_radius_m = 3.0;
   // A defender within this distance of a live attacker eliminates it, m. (calibrated)
   double interdiction_radius_m = 0.5;
   // Distance between the defenders' spawn centre (the origin) and the attackers' spawn

@@ -1,0 +1,86 @@
+// `counterswarm perimeter baselines`: scripted defenders (random, greedy, Hungarian) in the
+// perimeter arena over seeded episodes; prints win rate, team reward, interdictions and
+// episode length per baseline, and optionally writes one sample replay per baseline.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "command.h"
+#include "counterswarm/baselines/perimeter_baselines.h"
+#include "counterswarm/common/config.h"
+#include "counterswarm/env/perimeter/perimeter_replay.h"
+
+namespace counterswarm::app {
+namespace {
+
+struct BaselinesOptions {
+  ConfigOptions config;
+  int defenders = 0;  // 0 = from config
+  int attackers = 0;
+  int episodes = 1000;
+  uint64_t seed = 1;
+  std::string strategy;
+  std::vector<std::string> baselines = {"random", "greedy", "hungarian"};
+  std::string replay_dir;
+};
+
+void RunBaselines(const BaselinesOptions& o) {
+  using namespace counterswarm::env::perimeter;
+  std::vector<std::string> overrides = o.config.overrides;
+  if (o.defenders != 0) overrides.push_back("num_defenders=" + std::to_string(o.defenders));
+  if (o.attackers != 0) overrides.push_back("num_attackers=" + std::to_string(o.attackers));
+  if (!o.strategy.empty()) overrides.push_back("attackers.strategy=\"" + o.strategy + "\"");
+  const PerimeterConfig cfg = o.config.config_file.empty()
+                                  ? config::FromOverrides<PerimeterConfig>(overrides)
+                                  : config::FromFile<PerimeterConfig>(o.config.config_file, overrides);
+  ThrowUnless(o.episodes >= 1, "--episodes must be >= 1, got {}", o.episodes);
+  for (const auto& b : o.baselines) baselines::MakeBaselinePolicy(b);  // validates names
+  std::printf("perimeter baselines: %d v %d, strategy %s, %d episodes, seed %llu\n",
+              cfg.num_defenders, cfg.num_attackers, cfg.attackers.strategy.c_str(), o.episodes,
+              static_cast<unsigned long long>(o.seed));
+  std::printf("%-10s %9s %9s %12s %9s %14s %9s %8s\n", "baseline", "win_rate", "loss_rate",
+              "team_reward", "(std)", "interdictions", "length", "wall_s");
+  for (const auto& b : o.baselines) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const baselines::EvalResult r =
+        baselines::EvaluatePolicy(cfg, o.episodes, o.seed, baselines::MakeBaselinePolicy(b, o.seed));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%-10s %9.3f %9.3f %12.1f %9.1f %14.2f %9.1f %8.2f\n", b.c_str(), r.win_rate,
+                r.loss_rate, r.mean_team_reward, r.std_team_reward, r.mean_interdictions,
+                r.mean_length, wall);
+    std::fflush(stdout);
+    if (!o.replay_dir.empty()) {
+      std::filesystem::create_directories(o.replay_dir);
+      const auto path = std::filesystem::path(o.replay_dir) / ("perimeter-" + b + ".json");
+      const EpisodeStats s =
+          RecordPerimeterReplay(cfg, o.seed, baselines::MakeBaselinePolicy(b, o.seed), path);
+      std::printf("  replay %s (%s, %d ticks)\n", path.string().c_str(),
+                  s.win ? "win" : (s.loss ? "loss" : "truncated"), s.length);
+    }
+  }
+}
+
+RegisterCommand reg("perimeter", "baselines",
+                    "Scripted defenders (random, greedy, hungarian) over seeded episodes",
+                    [](CLI::App& cmd) {
+                      auto o = std::make_shared<BaselinesOptions>();
+                      AddConfigOptions(cmd, &o->config);
+                      cmd.add_option("--defenders", o->defenders, "defenders (overrides num_defenders)");
+                      cmd.add_option("--attackers", o->attackers, "attackers (overrides num_attackers)");
+                      cmd.add_option("--episodes", o->episodes, "seeded episodes per baseline")
+                          ->capture_default_str();
+                      cmd.add_option("--seed", o->seed, "episode k resets from Rng(seed, k)")
+                          ->capture_default_str();
+                      cmd.add_option("--strategy", o->strategy,
+                                     "attacker strategy: straight | spread | swerve");
+                      cmd.add_option("--baselines", o->baselines,
+                                     "which baselines (random greedy hungarian)")
+                          ->capture_default_str();
+                      cmd.add_option("--replay", o->replay_dir,
+                                     "write one sample replay per baseline into DIR");
+                      cmd.callback([o] { RunBaselines(*o); });
+                    });
+
+}  // namespace
+}  // namespace counterswarm::app
