@@ -63,14 +63,19 @@ inline Eigen::Quaterniond QuatFromYaw(double yaw) {
 /// rate (q <- q * exp(w_B dt / 2)) and renormalises; stable for any |w| dt.
 inline Eigen::Quaterniond IntegrateBodyRates(const Eigen::Quaterniond& q,
                                              const Eigen::Vector3d& w_B, double dt) {
-  const double angle = w_B.norm() * dt;
-  Eigen::Quaterniond dq;
-  if (angle < 1e-8) {
-    dq = Eigen::Quaterniond(1.0, 0.5 * dt * w_B.x(), 0.5 * dt * w_B.y(), 0.5 * dt * w_B.z());
+  const double a2 = w_B.squaredNorm() * dt * dt;  // angle²
+  double c, s;                                      // cos(angle/2), sin(angle/2) / |w|
+  if (a2 < 0.01) {
+    // Taylor series to angle^6 (error < 1e-13 for angle < 0.1): no sin/cos in the hot loop.
+    const double x = 0.25 * a2;  // (angle/2)²
+    c = 1.0 - x / 2.0 + x * x / 24.0 - x * x * x / 720.0;
+    s = 0.5 * dt * (1.0 - x / 6.0 + x * x / 120.0 - x * x * x / 5040.0);
   } else {
-    const double s = std::sin(0.5 * angle) / w_B.norm();
-    dq = Eigen::Quaterniond(std::cos(0.5 * angle), s * w_B.x(), s * w_B.y(), s * w_B.z());
+    const double angle = std::sqrt(a2);
+    c = std::cos(0.5 * angle);
+    s = std::sin(0.5 * angle) * dt / angle;
   }
+  const Eigen::Quaterniond dq(c, s * w_B.x(), s * w_B.y(), s * w_B.z());
   Eigen::Quaterniond out = q * dq;
   out.normalize();
   return out;

@@ -45,7 +45,7 @@ struct PhysicsParams {
   bool drag = true;             // quadratic linear + angular drag on/off
   Eigen::Vector3d wind_W = Eigen::Vector3d::Zero();  // m/s, constant wind in W (ENU)
   double crash_speed_mps = 3.0; // m/s, impact speed along the normal above which a contact is a crash
-  double rest_speed_mps = 0.25; // m/s, normal speed below which a contact does not bounce but settles
+  double rest_speed_mps = 0.5;  // m/s, normal speed below which a contact does not bounce but settles
   double max_speed_mps = 200.0; // m/s, |v| beyond this is treated as a numerical blow-up (invalid)
   double max_rate_radps = 200.0; // rad/s, |w| beyond this is treated as invalid
 

@@ -1,0 +1,226 @@
+#include "counterswarm/physics/dynamics.h"
+
+#include <cmath>
+
+#include "counterswarm/math/rotations.h"
+#include "counterswarm/physics/aero.h"
+#include "counterswarm/physics/contact.h"
+#include "counterswarm/physics/motor.h"
+
+namespace counterswarm::physics {
+
+const char* IntegratorName(Integrator integrator) {
+  switch (integrator) {
+    case Integrator::kSemiImplicitEuler: return "semi_implicit_euler";
+    case Integrator::kRk4: return "rk4";
+  }
+  return "?";
+}
+
+Integrator ParseIntegrator(const std::string& name) {
+  if (name == "semi_implicit_euler") return Integrator::kSemiImplicitEuler;
+  if (name == "rk4") return Integrator::kRk4;
+  throw Error(fmt::format("physics.integrator must be 'semi_implicit_euler' or 'rk4', got '{}'", name));
+}
+
+void PhysicsParams::Validate() const {
+  ThrowUnless(std::isfinite(substep_s) && substep_s > 0 && substep_s <= 0.05,
+              "physics.substep_s must be in (0, 0.05] s, got {}", substep_s);
+  ThrowUnless(substeps_per_tick >= 1 && substeps_per_tick <= 10000,
+              "physics.substeps_per_tick must be in [1, 10000], got {}", substeps_per_tick);
+  ThrowUnless(wind_W.allFinite(), "physics.wind_mps must be finite");
+  ThrowUnless(std::isfinite(crash_speed_mps) && crash_speed_mps > 0,
+              "physics.crash_speed_mps must be > 0 m/s, got {}", crash_speed_mps);
+  ThrowUnless(std::isfinite(rest_speed_mps) && rest_speed_mps >= 0 && rest_speed_mps < crash_speed_mps,
+              "physics.rest_speed_mps must be in [0, crash_speed_mps), got {}", rest_speed_mps);
+  ThrowUnless(max_speed_mps > 0 && max_rate_radps > 0,
+              "physics.max_speed_mps and max_rate_radps must be > 0, got {} and {}", max_speed_mps,
+              max_rate_radps);
+}
+
+void MergeEvent(const ContactEvent& e, ContactEvent* into) {
+  if (e.kind > into->kind ||
+      (e.kind == into->kind && e.impact_speed_mps > into->impact_speed_mps)) {
+    *into = e;
+  }
+}
+
+namespace {
+
+struct Derivative {
+  Eigen::Vector3d dp, dv, dw;
+  Eigen::Vector4d dq;  // coefficients (x, y, z, w) as Eigen stores them
+};
+
+// Net force (N, world) and torque (N·m, body) on the rigid body for rotor wrench
+// (F_rotor_B, tau_rotor_B) at state (v, q, w).
+inline void Wrench(const QuadrotorParams& params, const PhysicsParams& physics,
+                   const Eigen::Vector3d& F_rotor_B, const Eigen::Vector3d& tau_rotor_B,
+                   const Eigen::Vector3d& v_W, const Eigen::Quaterniond& q,
+                   const Eigen::Vector3d& w_B, Eigen::Vector3d* F_W, Eigen::Vector3d* tau_B) {
+  Eigen::Vector3d F_B = F_rotor_B;
+  *tau_B = tau_rotor_B;
+  if (physics.drag) {
+    const Eigen::Vector3d v_air_B = q.conjugate() * (v_W - physics.wind_W);
+    Eigen::Vector3d Fd, taud;
+    DragWrench(params, v_air_B, w_B, &Fd, &taud);
+    F_B += Fd;
+    *tau_B += taud;
+  }
+  *F_W = q * F_B;
+  F_W->z() -= params.mass_kg * params.gravity;
+}
+
+Derivative Deriv(const QuadrotorParams& params, const PhysicsParams& physics,
+                 const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
+                 const Eigen::Vector3d& tau_rotor_B, const Eigen::Vector3d& v,
+                 const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
+  Eigen::Vector3d F_W, tau_B;
+  Wrench(params, physics, F_rotor_B, tau_rotor_B, v, q, w, &F_W, &tau_B);
+  Derivative d;
+  d.dp = v;
+  d.dv = F_W / params.mass_kg;
+  d.dw = I_inv * (tau_B - w.cross(params.I_B * w));
+  const Eigen::Quaterniond qw(0.0, w.x(), w.y(), w.z());
+  d.dq = 0.5 * (q * qw).coeffs();
+  return d;
+}
+
+void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics,
+                  const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
+                  const Eigen::Vector3d& tau_rotor_B, double h, QuadrotorState* s) {
+  const Eigen::Vector3d p0 = s->p_WB, v0 = s->v_WB, w0 = s->w_WB_B;
+  const Eigen::Vector4d q0 = s->q_WB.coeffs();
+  auto at = [&](const Derivative& d, double c, Eigen::Vector3d* v, Eigen::Quaterniond* q,
+                Eigen::Vector3d* w) {
+    *v = v0 + c * d.dv;
+    q->coeffs() = q0 + c * d.dq;
+    q->normalize();
+    *w = w0 + c * d.dw;
+  };
+  Eigen::Vector3d v, w;
+  Eigen::Quaterniond q;
+  const Derivative k1 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v0, s->q_WB, w0);
+  at(k1, 0.5 * h, &v, &q, &w);
+  const Derivative k2 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  at(k2, 0.5 * h, &v, &q, &w);
+  const Derivative k3 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  at(k3, h, &v, &q, &w);
+  const Derivative k4 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  const double c = h / 6.0;
+  s->p_WB = p0 + c * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
+  s->v_WB = v0 + c * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
+  s->w_WB_B = w0 + c * (k1.dw + 2 * k2.dw + 2 * k3.dw + k4.dw);
+  s->q_WB.coeffs() = q0 + c * (k1.dq + 2 * k2.dq + 2 * k3.dq + k4.dq);
+  s->q_WB.normalize();
+}
+
+// Semi-implicit Euler: v first, p with the mean of old and new v (exact for constant
+// force). Rotation is momentum-conserving: the world angular momentum after the torque
+// impulse, L_W = R (I w + tau h), is held fixed over the substep; q is advanced by the
+// exponential map of the midpoint rate w_mid = I^-1 R(q_half)^T L_W, and the new rate is
+// w_new = I^-1 R(q_new)^T L_W. A torque-free body keeps L_W exactly and its energy to
+// second order in h.
+void IntegrateEuler(const QuadrotorParams& params, const PhysicsParams& physics,
+                    const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
+                    const Eigen::Vector3d& tau_rotor_B, double h, QuadrotorState* s) {
+  Eigen::Vector3d F_W, tau_B;
+  Wrench(params, physics, F_rotor_B, tau_rotor_B, s->v_WB, s->q_WB, s->w_WB_B, &F_W, &tau_B);
+  const Eigen::Vector3d v_new = s->v_WB + (h / params.mass_kg) * F_W;
+  s->p_WB += 0.5 * h * (s->v_WB + v_new);
+  s->v_WB = v_new;
+  const Eigen::Vector3d L_B = params.I_B * s->w_WB_B + h * tau_B;
+  const Eigen::Vector3d L_W = s->q_WB * L_B;
+  const Eigen::Vector3d w_start = I_inv * L_B;
+  const Eigen::Quaterniond q_half = math::IntegrateBodyRates(s->q_WB, w_start, 0.5 * h);
+  const Eigen::Vector3d w_mid = I_inv * (q_half.conjugate() * L_W);
+  s->q_WB = math::IntegrateBodyRates(s->q_WB, w_mid, h);
+  s->w_WB_B = I_inv * (s->q_WB.conjugate() * L_W);
+}
+
+inline bool Healthy(const QuadrotorState& s, const PhysicsParams& physics) {
+  const double sum = s.p_WB.sum() + s.v_WB.sum() + s.w_WB_B.sum() + s.q_WB.coeffs().sum();
+  return std::isfinite(sum) && s.v_WB.squaredNorm() < physics.max_speed_mps * physics.max_speed_mps &&
+         s.w_WB_B.squaredNorm() < physics.max_rate_radps * physics.max_rate_radps;
+}
+
+}  // namespace
+
+int StepQuadrotor(const QuadrotorParams& params, const Scene& scene, const PhysicsParams& physics,
+                  const MotorCommand& cmd_in, QuadrotorState* state, ContactEvent* event) {
+  if (event) *event = ContactEvent{};
+  if (state->invalid) return 0;
+  MotorCommand cmd = cmd_in;
+  const int bad = SanitizeMotorCommand(&cmd);
+  const double h = physics.substep_s;
+  const QuadrotorState saved = *state;
+
+  UpdateMotors(cmd, MotorLagAlpha(params.motor_tau_s, h), state);
+  Eigen::Vector3d F_rotor_B, tau_rotor_B;
+  RotorWrench(params, state->motor, &F_rotor_B, &tau_rotor_B);
+  const double lift_W_z = (state->q_WB * F_rotor_B).z();
+
+  // A landed vehicle stays exactly put until its rotors lift more than its weight.
+  if (state->landed) {
+    if (lift_W_z <= params.mass_kg * params.gravity) {
+      state->v_WB.setZero();
+      state->w_WB_B.setZero();
+      state->time_s += h;
+      return bad;
+    }
+    state->landed = false;
+  }
+
+  const Eigen::Matrix3d I_inv = params.I_B.inverse();
+  if (physics.integrator == Integrator::kRk4) {
+    IntegrateRk4(params, physics, I_inv, F_rotor_B, tau_rotor_B, h, state);
+  } else {
+    IntegrateEuler(params, physics, I_inv, F_rotor_B, tau_rotor_B, h, state);
+  }
+  const ContactEvent e = ResolveContacts(params, scene, physics, lift_W_z, state);
+
+  if (!Healthy(*state, physics)) {
+    *state = saved;  // freeze at the last good state
+    state->invalid = true;
+    return bad;
+  }
+  state->time_s += h;
+  if (event) *event = e;
+  return bad;
+}
+
+int StepQuadrotorTick(const QuadrotorParams& params, const Scene& scene,
+                      const PhysicsParams& physics, const MotorCommand& cmd,
+                      QuadrotorState* state, ContactEvent* event) {
+  ContactEvent tick;
+  int bad = 0;
+  for (int k = 0; k < physics.substeps_per_tick; ++k) {
+    ContactEvent e;
+    bad += StepQuadrotor(params, scene, physics, cmd, state, &e);
+    MergeEvent(e, &tick);
+  }
+  if (event) *event = tick;
+  return bad;
+}
+
+QuadrotorState RestingState(const QuadrotorParams& params, const Scene& scene, double x,
+                            double y, double yaw_rad) {
+  QuadrotorState s;
+  s.p_WB = Eigen::Vector3d(x, y, (scene.has_ground ? scene.ground_z : 0.0) + params.ground_clearance_m);
+  s.q_WB = math::QuatFromYaw(yaw_rad);
+  s.landed = true;
+  return s;
+}
+
+QuadrotorState HoveringState(const QuadrotorParams& params, const Eigen::Vector3d& p_W,
+                             double yaw_rad) {
+  QuadrotorState s;
+  s.p_WB = p_W;
+  s.q_WB = math::QuatFromYaw(yaw_rad);
+  s.landed = false;
+  const double u = HoverSignal(params);
+  s.motor = {u, u, u, u};
+  return s;
+}
+
+}  // namespace counterswarm::physics

@@ -1,0 +1,1 @@
+cs_test(NAME math_rotations SOURCES rotations_test.cc DEPS cs_math)

@@ -1,0 +1,6 @@
+cs_test(NAME physics_quadrotor SOURCES quadrotor_test.cc DEPS cs_physics)
+cs_test(NAME physics_motor SOURCES motor_test.cc DEPS cs_physics)
+cs_test(NAME physics_aero SOURCES aero_test.cc DEPS cs_physics)
+cs_test(NAME physics_contact SOURCES contact_test.cc DEPS cs_physics)
+cs_test(NAME physics_dynamics SOURCES dynamics_test.cc DEPS cs_physics)
+cs_test(NAME physics_airframe SOURCES airframe_test.cc DEPS cs_physics)

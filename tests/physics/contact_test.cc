@@ -1,0 +1,161 @@
+#include "counterswarm/physics/contact.h"
+
+#include <gtest/gtest.h>
+
+#include "counterswarm/math/rotations.h"
+#include "counterswarm/physics/airframe.h"
+#include "counterswarm/physics/dynamics.h"
+
+namespace counterswarm::physics {
+namespace {
+
+MotorCommand All(double u) { return MotorCommand{{u, u, u, u}}; }
+
+// Steps for `seconds`, returning the most severe event seen.
+ContactEvent Fly(const QuadrotorParams& p, const Scene& scene, const PhysicsParams& phys,
+                 const MotorCommand& cmd, double seconds, QuadrotorState* s) {
+  ContactEvent worst;
+  const int n = static_cast<int>(std::lround(seconds / phys.substep_s));
+  for (int i = 0; i < n; ++i) {
+    ContactEvent e;
+    StepQuadrotor(p, scene, phys, cmd, s, &e);
+    MergeEvent(e, &worst);
+  }
+  return worst;
+}
+
+TEST(Contact, DroppedDroneComesToRestWithoutSinkingOrJitter) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  scene.ground_z = 1.5;
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 1.8), 0.4);
+  s.q_WB = math::QuatFromEuler(0.1, -0.05, 0.4);
+  s.motor = {0, 0, 0, 0};
+  const ContactEvent e = Fly(p, scene, phys, All(0), 2.0, &s);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kGroundTouch);
+  EXPECT_GT(e.impact_speed_mps, 2.0);
+  EXPECT_TRUE(s.landed);
+  EXPECT_FALSE(s.crashed);
+  const double rest_z = scene.ground_z + p.ground_clearance_m;
+  EXPECT_DOUBLE_EQ(s.p_WB.z(), rest_z);
+  EXPECT_NEAR(math::YawOf(s.q_WB), 0.4, 1e-9);  // levelled, heading kept
+  // Resting: bit-identical position for another 5 s, zero velocity, no events.
+  const Eigen::Vector3d rest = s.p_WB;
+  for (int i = 0; i < 2500; ++i) {
+    ContactEvent ev;
+    StepQuadrotor(p, scene, phys, All(0.3), &s, &ev);  // idle throttle below the weight
+    ASSERT_EQ(ev.kind, ContactEvent::Kind::kNone);
+    ASSERT_EQ(s.p_WB, rest);
+    ASSERT_EQ(s.v_WB, Eigen::Vector3d::Zero());
+  }
+}
+
+TEST(Contact, HardDropIsACrashButStillRests) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  PhysicsParams phys;
+  phys.drag = false;  // so that the impact speed is sqrt(2 g h)
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 3.0), 0);
+  s.motor = {0, 0, 0, 0};
+  const ContactEvent e = Fly(p, scene, phys, All(0), 3.0, &s);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kCrash);
+  EXPECT_EQ(e.box_index, -1);
+  EXPECT_NEAR(e.impact_speed_mps, std::sqrt(2 * 9.81 * (3.0 - p.ground_clearance_m)), 0.1);
+  EXPECT_TRUE(s.crashed);
+  EXPECT_TRUE(s.landed);
+  EXPECT_DOUBLE_EQ(s.p_WB.z(), p.ground_clearance_m);
+}
+
+TEST(Contact, ThrustAboveWeightLiftsOff) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  PhysicsParams phys;
+  QuadrotorState s = RestingState(p, scene, 0, 0, 0);
+  Fly(p, scene, phys, All(0.8), 1.0, &s);
+  EXPECT_FALSE(s.landed);
+  EXPECT_GT(s.p_WB.z(), 0.5);
+}
+
+TEST(Contact, FlyingIntoABoxStopsAtTheBoxAndReportsACrash) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  Box b;
+  b.min_W = Eigen::Vector3d(3, -2, 0);
+  b.max_W = Eigen::Vector3d(4, 2, 6);
+  scene.boxes = {Box{}, b};  // index 1; box 0 is degenerate at the origin below the ground
+  scene.boxes[0].min_W = Eigen::Vector3d(-50, -50, -2);
+  scene.boxes[0].max_W = Eigen::Vector3d(-49, -49, -1);
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 2), 0);
+  s.v_WB.x() = 6.0;
+  ContactEvent crash;
+  for (int i = 0; i < 1000 && crash.kind == ContactEvent::Kind::kNone; ++i) {
+    StepQuadrotor(p, scene, phys, All(HoverSignal(p)), &s, &crash);
+  }
+  ASSERT_EQ(crash.kind, ContactEvent::Kind::kCrash);
+  EXPECT_EQ(crash.box_index, 1);
+  EXPECT_GT(crash.impact_speed_mps, 5.0);
+  EXPECT_TRUE(s.crashed);
+  EXPECT_NEAR(s.p_WB.x(), 3.0 - p.collision_radius_m, 1e-9);
+  EXPECT_LE(s.v_WB.x(), 0.0);
+  Fly(p, scene, phys, All(HoverSignal(p)), 1.0, &s);
+  EXPECT_LE(s.p_WB.x(), 3.0 - p.collision_radius_m + 1e-9);  // never inside
+}
+
+TEST(Contact, GentleBoxTouchIsNotACrash) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  scene.boxes.push_back(Box{Eigen::Vector3d(1, -2, 0), Eigen::Vector3d(2, 2, 6)});
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(1 - p.collision_radius_m - 0.01, 0, 2), 0);
+  s.v_WB.x() = 1.0;
+  const ContactEvent e = Fly(p, scene, phys, All(HoverSignal(p)), 0.1, &s);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kBoxTouch);
+  EXPECT_EQ(e.box_index, 0);
+  EXPECT_FALSE(s.crashed);
+  EXPECT_LT(s.v_WB.x(), 0.0);  // bounced back with restitution
+}
+
+TEST(Contact, LandsOnABoxTop) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  scene.boxes.push_back(Box{Eigen::Vector3d(-2, -2, 0), Eigen::Vector3d(2, 2, 1)});
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 1.2), 0);
+  s.motor = {0, 0, 0, 0};
+  Fly(p, scene, phys, All(0), 2.0, &s);
+  EXPECT_TRUE(s.landed);
+  EXPECT_DOUBLE_EQ(s.p_WB.z(), 1.0 + p.ground_clearance_m);
+  EXPECT_FALSE(OverlapsBox(p, s.p_WB, scene.boxes[0]));
+}
+
+TEST(Contact, LeavingWorldBoundsIsReportedAndClamped) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  scene.bounds_min_W = Eigen::Vector3d(-10, -10, -1);
+  scene.bounds_max_W = Eigen::Vector3d(10, 10, 20);
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(9.9, 0, 5), 0);
+  s.v_WB.x() = 5;
+  const ContactEvent e = Fly(p, scene, phys, All(HoverSignal(p)), 0.2, &s);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kOutOfBounds);
+  EXPECT_TRUE(s.crashed);
+  EXPECT_LE(s.p_WB.x(), 10.0);
+}
+
+TEST(Contact, FrictionStopsSliding) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  PhysicsParams phys;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 0.3), 0);
+  s.motor = {0, 0, 0, 0};
+  s.v_WB = Eigen::Vector3d(2.0, 0, 0);
+  Fly(p, scene, phys, All(0), 3.0, &s);
+  EXPECT_TRUE(s.landed);
+  EXPECT_GT(s.p_WB.x(), 0.3);
+  EXPECT_LT(s.p_WB.x(), 6.0);
+}
+
+}  // namespace
+}  // namespace counterswarm::physics
