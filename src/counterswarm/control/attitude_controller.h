@@ -14,7 +14,9 @@ namespace counterswarm::control {
 
 /// Gains of the angle stage (config section [control.attitude]).
 struct AttitudeControllerParams {
-  Eigen::Vector3d p{2.5, 2.5, 2.5};  // (rad/s) per rad, roll / pitch / yaw (AirSim: 2.5)
+  // (rad/s) per rad, roll / pitch / yaw. AirSim uses 2.5 on all three; roll/pitch 5.0 cut
+  // the 5 m/s velocity-step overshoot from 10 % to 1 % (docs/control.md).
+  Eigen::Vector3d p{5.0, 5.0, 2.5};
   double max_tilt_rad = 0.5707;      // rad (32.7°), cap on commanded roll and pitch
 
   template <class V>

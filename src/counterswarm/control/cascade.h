@@ -108,7 +108,7 @@ struct CascadeParams {
   PositionControllerParams position;
   double takeoff_height_m = 3.0;     // m above the take-off point (AirSim's takeoffAsync: 3 m)
   double takeoff_speed_mps = 2.0;    // m/s, climb speed limit during take-off
-  double land_speed_mps = 0.5;       // m/s, descent speed during landing (soft touch-down)
+  double land_speed_mps = 0.4;       // m/s, descent speed during landing (below physics rest_speed_mps: no bounce)
   double arrive_tolerance_m = 0.1;   // m, position error below which a move/take-off is done
   double arrive_speed_mps = 0.2;     // m/s, speed below which a move/take-off is done
   double yaw_tolerance_rad = 0.035;  // rad (2°), heading error below which rotate-to-yaw is done

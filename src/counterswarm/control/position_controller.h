@@ -10,8 +10,10 @@ namespace counterswarm::control {
 
 /// Gains of the position stage (config section [control.position]).
 struct PositionControllerParams {
-  double xy_p = 0.25;          // (m/s) per m, horizontal (AirSim: 0.25)
-  double z_p = 0.25;           // (m/s) per m, vertical (AirSim: 0.25)
+  // (m/s) per m. AirSim uses 0.25 (a 4 s time constant: take-off to 3 m took 13.7 s);
+  // 1.0 reaches the goal 2-3x sooner without overshoot (docs/control.md).
+  double xy_p = 1.0;           // (m/s) per m, horizontal
+  double z_p = 1.0;            // (m/s) per m, vertical
   double max_speed_mps = 6.0;  // m/s, cap on the commanded speed (AirSim: 6)
 
   template <class V>

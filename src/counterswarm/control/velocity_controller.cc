@@ -1,0 +1,55 @@
+#include "counterswarm/control/velocity_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace counterswarm::control {
+
+void VelocityControllerParams::Validate() const {
+  for (double g : {xy_p, xy_i, z_p, z_i, max_integral}) {
+    ThrowUnless(std::isfinite(g) && g >= 0,
+                "control.velocity gains (xy_p, xy_i, z_p, z_i, max_integral) must be >= 0, got {}", g);
+  }
+  ThrowUnless(min_throttle >= 0 && min_throttle < max_throttle && max_throttle <= 1,
+              "control.velocity needs 0 <= min_throttle < max_throttle <= 1, got {} and {}",
+              min_throttle, max_throttle);
+}
+
+TiltThrottle VelocityControllerStep(const VelocityControllerParams& params,
+                                    VelocityControllerState* state, const Eigen::Vector3d& v_cmd_W,
+                                    const Eigen::Vector3d& v_WB, double yaw_rad,
+                                    double hover_signal, double max_tilt_rad, double dt) {
+  const Eigen::Vector3d e = v_cmd_W - v_WB;
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  const Eigen::Vector2d e_h(c * e.x() + s * e.y(), -s * e.x() + c * e.y());  // (forward, left)
+  state->integral_xy = (state->integral_xy + dt * params.xy_i * e_h)
+                           .cwiseMax(-params.max_integral)
+                           .cwiseMin(params.max_integral);
+  const Eigen::Vector2d a = params.xy_p * e_h + state->integral_xy;
+  TiltThrottle out;
+  out.pitch_rad = a.x();   // nose down accelerates forward
+  out.roll_rad = -a.y();   // right side down accelerates right, so left needs negative roll
+  const double tilt = std::hypot(out.roll_rad, out.pitch_rad);
+  if (tilt > max_tilt_rad) {
+    out.roll_rad *= max_tilt_rad / tilt;
+    out.pitch_rad *= max_tilt_rad / tilt;
+  }
+
+  double ff = 0;
+  if (params.hover_feedforward) {
+    const double cz = std::max(0.5, std::cos(out.roll_rad) * std::cos(out.pitch_rad));
+    ff = hover_signal / cz;
+  }
+  const double unclamped = ff + params.z_p * e.z() + state->integral_z;
+  // Conditional integration: do not wind up against a saturated throttle.
+  const bool push_up = e.z() > 0;
+  if (!(unclamped >= params.max_throttle && push_up) && !(unclamped <= params.min_throttle && !push_up)) {
+    state->integral_z = std::clamp(state->integral_z + dt * params.z_i * e.z(), -params.max_integral,
+                                   params.max_integral);
+  }
+  out.throttle = std::clamp(ff + params.z_p * e.z() + state->integral_z, params.min_throttle,
+                            params.max_throttle);
+  return out;
+}
+
+}  // namespace counterswarm::control

@@ -1,0 +1,6 @@
+cs_test(NAME control_rate_controller SOURCES rate_controller_test.cc DEPS cs_control)
+cs_test(NAME control_attitude_controller SOURCES attitude_controller_test.cc DEPS cs_control)
+cs_test(NAME control_velocity_controller SOURCES velocity_controller_test.cc DEPS cs_control)
+cs_test(NAME control_position_controller SOURCES position_controller_test.cc DEPS cs_control)
+cs_test(NAME control_mixer SOURCES mixer_test.cc DEPS cs_control)
+cs_test(NAME control_cascade SOURCES cascade_test.cc DEPS cs_control)

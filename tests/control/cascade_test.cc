@@ -1,0 +1,253 @@
+#include "counterswarm/control/cascade.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "counterswarm/common/config.h"
+#include "counterswarm/math/rotations.h"
+#include "counterswarm/physics/airframe.h"
+
+namespace counterswarm::control {
+namespace {
+
+using physics::QuadrotorState;
+
+// One drone flown by the cascade in a scene, 50 Hz ticks.
+struct Sim {
+  explicit Sim(const std::string& airframe = "generic_quad")
+      : airframe(physics::LoadAirframeByName(airframe)) {}
+  physics::QuadrotorParams airframe;
+  CascadeParams params;
+  CascadeState cascade;
+  physics::PhysicsParams physics;
+  physics::Scene scene;
+  QuadrotorState x;
+  physics::ContactEvent worst;
+
+  void Tick(const Command& c) {
+    physics::ContactEvent e;
+    StepControlledTick(params, &cascade, c, airframe, scene, physics, &x, &e);
+    physics::MergeEvent(e, &worst);
+  }
+  void Fly(const Command& c, double seconds) {
+    for (int k = 0; k < std::lround(seconds / physics.tick_s()); ++k) Tick(c);
+  }
+  // Flies until CommandDone; returns the time it took (or -1 after `limit` seconds).
+  double FlyUntilDone(const Command& c, double limit) {
+    for (int k = 0; k < std::lround(limit / physics.tick_s()); ++k) {
+      Tick(c);
+      if (CommandDone(params, cascade, c, x)) return (k + 1) * physics.tick_s();
+    }
+    return -1;
+  }
+};
+
+TEST(Cascade, HoverHoldsPositionAndHeading) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(1, 2, 10), 0.5);
+  double dev = 0;
+  for (int k = 0; k < 500; ++k) {
+    s.Tick(Command::Hover());
+    dev = std::max(dev, (s.x.p_WB - Eigen::Vector3d(1, 2, 10)).norm());
+  }
+  EXPECT_LT(dev, 0.01);
+  EXPECT_NEAR(math::YawOf(s.x.q_WB), 0.5, 1e-3);
+  EXPECT_FALSE(CommandDone(s.params, s.cascade, Command::Hover(), s.x));
+}
+
+// Documented in docs/control.md: 5 m/s step from hover, default gains, generic quad:
+// overshoot < 5 %, inside ±5 % of the target after < 2 s, altitude within 5 cm.
+TEST(Cascade, VelocityStepSettlesWithinDocumentedTimeAndOvershoot) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  const Command c = Command::Velocity(Eigen::Vector3d(5, 0, 0));
+  double vmax = 0, settle = 0, zdev = 0;
+  for (int k = 0; k < 250; ++k) {
+    s.Tick(c);
+    const double t = (k + 1) * s.physics.tick_s(), v = s.x.v_WB.x();
+    vmax = std::max(vmax, v);
+    if (std::abs(v - 5.0) > 0.25) settle = t;
+    zdev = std::max(zdev, std::abs(s.x.p_WB.z() - 10));
+  }
+  EXPECT_LT(vmax, 5.0 * 1.05);
+  EXPECT_LT(settle, 2.0);
+  EXPECT_GT(settle, 0.5);  // it is a real step, not a teleport
+  EXPECT_LT(zdev, 0.05);
+  EXPECT_NEAR(s.x.v_WB.x(), 5.0, 0.05);
+  EXPECT_NEAR(s.x.v_WB.y(), 0.0, 0.01);
+}
+
+TEST(Cascade, MoveToPositionReachesGoalAndStops) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  const Eigen::Vector3d goal(20, 10, 15);
+  const Command c = Command::MoveTo(goal, 4.0);
+  double vmax = 0;
+  double done = -1;
+  for (int k = 0; k < 1500 && done < 0; ++k) {
+    s.Tick(c);
+    vmax = std::max(vmax, s.x.v_WB.norm());
+    if (CommandDone(s.params, s.cascade, c, s.x)) done = k * 0.02;
+  }
+  ASSERT_GT(done, 0);
+  EXPECT_LT((s.x.p_WB - goal).norm(), 0.2);
+  EXPECT_LT(vmax, 4.0 * 1.1);  // speed limit respected (within the velocity loop's overshoot)
+  s.Fly(c, 3.0);               // and it stays there
+  EXPECT_LT((s.x.p_WB - goal).norm(), 0.05);
+  EXPECT_LT(s.x.v_WB.norm(), 0.05);
+}
+
+TEST(Cascade, HeadlessKeepsHeadingWhileTranslating) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0.7);
+  const Command c = Command::VelocityHeadless(Eigen::Vector3d(0, 3, 0), 0.7);
+  double yaw_dev = 0;
+  for (int k = 0; k < 250; ++k) {
+    s.Tick(c);
+    yaw_dev = std::max(yaw_dev, std::abs(math::WrapAngle(math::YawOf(s.x.q_WB) - 0.7)));
+  }
+  EXPECT_LT(yaw_dev, 0.05);
+  EXPECT_NEAR(s.x.v_WB.y(), 3.0, 0.05);  // travels north while facing 40° off east
+  EXPECT_NEAR(s.x.v_WB.x(), 0.0, 0.05);
+}
+
+TEST(Cascade, VelocityWithYawRateTurns) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  s.Fly(Command::VelocityYawRate(Eigen::Vector3d(1, 0, 0), 0.5), 3.0);
+  EXPECT_NEAR(s.x.w_WB_B.z(), 0.5, 0.02);
+  EXPECT_GT(math::YawOf(s.x.q_WB), 1.2);
+  EXPECT_NEAR(s.x.v_WB.x(), 1.0, 0.1);
+}
+
+TEST(Cascade, TakeoffHoverLand) {
+  Sim s;
+  s.x = physics::RestingState(s.airframe, s.scene, 2, 3, 0.3);
+  // Landed and told to hover: motors idle, nothing moves.
+  s.Fly(Command::Hover(), 1.0);
+  EXPECT_TRUE(s.x.landed);
+  EXPECT_EQ(s.x.motor[0], 0.0);
+  const double t_up = s.FlyUntilDone(Command::Takeoff(), 15.0);
+  ASSERT_GT(t_up, 0);
+  EXPECT_LT(t_up, 6.0);
+  EXPECT_NEAR(s.x.p_WB.z(), s.airframe.ground_clearance_m + s.params.takeoff_height_m, 0.1);
+  EXPECT_NEAR(s.x.p_WB.x(), 2, 0.1);
+  EXPECT_NEAR(math::YawOf(s.x.q_WB), 0.3, 0.02);
+  s.worst = {};
+  const double t_down = s.FlyUntilDone(Command::Land(), 20.0);
+  ASSERT_GT(t_down, 0);
+  EXPECT_TRUE(s.x.landed);
+  EXPECT_FALSE(s.x.crashed);
+  EXPECT_LE(s.worst.impact_speed_mps, s.params.land_speed_mps + 0.05);
+  s.Fly(Command::Land(), 0.5);
+  EXPECT_NEAR(s.x.motor[0], 0.0, 1e-3);  // motors off once landed
+  EXPECT_DOUBLE_EQ(s.x.p_WB.z(), s.airframe.ground_clearance_m);
+}
+
+TEST(Cascade, AltitudeAndRotateToYaw) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  ASSERT_GT(s.FlyUntilDone(Command::Altitude(6.0), 15.0), 0);
+  EXPECT_NEAR(s.x.p_WB.z(), 6.0, 0.1);
+  EXPECT_LT(s.x.p_WB.head<2>().norm(), 0.05);
+  const double t = s.FlyUntilDone(Command::RotateToYaw(-2.0), 10.0);
+  ASSERT_GT(t, 0);
+  EXPECT_NEAR(math::YawOf(s.x.q_WB), -2.0, 0.035);
+  EXPECT_LT((s.x.p_WB - Eigen::Vector3d(0, 0, 6)).norm(), 0.1);
+}
+
+TEST(Cascade, AttitudeAndRateModes) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 50), 0);
+  const double hover = physics::HoverSignal(s.airframe);
+  s.Fly(Command::Attitude(0.2, -0.1, 0.3, hover / (std::cos(0.2) * std::cos(0.1))), 2.0);
+  const Eigen::Vector3d e = math::EulerFromQuat(s.x.q_WB);
+  EXPECT_NEAR(e.x(), 0.2, 0.01);
+  EXPECT_NEAR(e.y(), -0.1, 0.01);
+  EXPECT_NEAR(e.z(), 0.3, 0.01);
+  EXPECT_LT(s.x.v_WB.y(), -0.5);  // rolled right: drifting right (south at yaw ~0)
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 50), 0);
+  s.Fly(Command::Rates(0, 0, 1.0, hover), 1.0);
+  EXPECT_NEAR(s.x.w_WB_B.z(), 1.0, 0.05);
+}
+
+TEST(Cascade, MotorModePassesThroughClamped) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  const physics::MotorCommand m =
+      CascadeStep(s.params, &s.cascade, Command::Motors(0.1, 0.2, 1.3, -1), s.x, s.airframe, 0.002);
+  EXPECT_EQ(m.u[0], 0.1);
+  EXPECT_EQ(m.u[1], 0.2);
+  EXPECT_EQ(m.u[2], 1.0);
+  EXPECT_EQ(m.u[3], 0.0);
+}
+
+TEST(Cascade, NonFiniteCommandsAreRejectedAndNeverReachTheState) {
+  Sim s;
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  Command bad[] = {Command::Velocity(Eigen::Vector3d(nan, 0, 0)), Command::MoveTo(Eigen::Vector3d(inf, 0, 0), 1),
+                   Command::Attitude(0, nan, 0, 0.5), Command::Rates(0, 0, 0, inf),
+                   Command::Motors(nan, 0.5, 0.5, 0.5), Command::Altitude(-inf),
+                   Command::VelocityHeadless(Eigen::Vector3d::Zero(), nan)};
+  for (const Command& c : bad) {
+    EXPECT_THROW(ValidateCommand(c), Error);
+    s.Fly(c, 0.2);
+  }
+  EXPECT_EQ(s.cascade.rejected_commands, 7u * 10u * 10u);
+  EXPECT_FALSE(s.x.invalid);
+  EXPECT_TRUE(s.x.p_WB.allFinite());
+  EXPECT_LT((s.x.p_WB - Eigen::Vector3d(0, 0, 10)).norm(), 0.05);  // it hovered instead
+  EXPECT_THROW(ValidateCommand(Command::Motors(0.5, 1.2, 0.5, 0.5)), Error);
+  EXPECT_THROW(ValidateCommand(Command::Attitude(0, 0, 0, -0.1)), Error);
+  EXPECT_THROW(ValidateCommand(Command::MoveTo(Eigen::Vector3d::Zero(), -1)), Error);
+  EXPECT_NO_THROW(ValidateCommand(Command::MoveTo(Eigen::Vector3d::Zero(), 3)));
+}
+
+TEST(Cascade, SeqReanchorsHover) {
+  Sim s;
+  const Eigen::Vector3d p0(0, 0, 10);
+  s.x = physics::HoveringState(s.airframe, p0, 0);
+  const Command h = Command::Hover();
+  s.Fly(h, 1.0);
+  s.x.p_WB.x() += 2.0;  // a disturbance: same command, so it flies back to its anchor
+  s.Fly(h, 6.0);
+  EXPECT_LT((s.x.p_WB - p0).norm(), 0.05);
+  s.x.p_WB.x() += 2.0;
+  Command h2 = Command::Hover();
+  h2.seq = 1;  // a new hover command: anchored where it is now
+  s.Fly(h2, 6.0);
+  EXPECT_LT((s.x.p_WB - (p0 + Eigen::Vector3d(2, 0, 0))).norm(), 0.05);
+}
+
+TEST(Cascade, OtherAirframesFlyWithDefaultGains) {
+  for (const char* name : {"crazyflie2", "racer"}) {
+    Sim s(name);
+    s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 5), 0);
+    const Command c = Command::MoveTo(Eigen::Vector3d(5, -3, 6), 3.0);
+    EXPECT_GT(s.FlyUntilDone(c, 20.0), 0) << name;
+    EXPECT_LT((s.x.p_WB - c.p_W).norm(), 0.2) << name;
+  }
+}
+
+TEST(Cascade, ParamsConfigAndModeNames) {
+  const auto p = config::FromString<CascadeParams>(
+      "takeoff_height_m = 5\n[rate]\np = [0.3, 0.3, 0.2]\n[position]\nmax_speed_mps = 8\n");
+  EXPECT_EQ(p.takeoff_height_m, 5);
+  EXPECT_EQ(p.rate.p, Eigen::Vector3d(0.3, 0.3, 0.2));
+  EXPECT_EQ(p.position.max_speed_mps, 8);
+  EXPECT_THROW(config::FromString<CascadeParams>("[velocity]\nmin_throttle = 2\n"), Error);
+  EXPECT_THROW(config::FromString<CascadeParams>("[attitude]\nmax_tilt = 0.3\n"), Error);
+  EXPECT_THROW(config::FromString<CascadeParams>("land_speed_mps = 0\n"), Error);
+  for (Mode m : {Mode::kMotors, Mode::kAttitudeThrottle, Mode::kRateThrottle, Mode::kVelocity,
+                 Mode::kPosition, Mode::kAltitude, Mode::kYaw, Mode::kHover, Mode::kTakeoff, Mode::kLand}) {
+    EXPECT_EQ(ParseMode(ModeName(m)), m);
+  }
+  EXPECT_THROW(ParseMode("loop"), Error);
+}
+
+}  // namespace
+}  // namespace counterswarm::control
