@@ -46,8 +46,9 @@ void PerimeterObservationConfig::Validate() const {
 void PerimeterAttackerConfig::Validate() const {
   ParseAttackerStrategy(strategy);
   ThrowUnless(Finite(bearing_deg), "attackers.bearing_deg must be finite, got {}", bearing_deg);
-  ThrowUnless(Finite(spread_angle_deg) && spread_angle_deg >= 0 && spread_angle_deg <= 360,
-              "attackers.spread_angle_deg must be in [0, 360] degrees, got {}",
+  ThrowUnless(Finite(spread_angle_deg) && spread_angle_deg >= 0 && spread_angle_deg <= 180,
+              "attackers.spread_angle_deg must be in [0, 180] degrees (wider fans would fly "
+              "through the region to reach their waypoints), got {}",
               spread_angle_deg);
   ThrowUnless(Finite(spread_waypoint_factor) && spread_waypoint_factor > 1,
               "attackers.spread_waypoint_factor must be > 1 (waypoints outside the region), "

@@ -83,7 +83,7 @@ struct PerimeterAttackerConfig {
   double bearing_deg = 0.0;
   // Draw the bearing uniformly in [0, 360) per episode instead (robustness evaluation).
   bool random_bearing = false;
-  // spread: full width of the arrival-angle fan around the bearing, degrees.
+  // spread: full width of the arrival-angle fan around the bearing, degrees, in [0, 180].
   double spread_angle_deg = 120.0;
   // spread: radius of the waypoint ring, as a multiple of region_radius_m (> 1).
   double spread_waypoint_factor = 2.5;

@@ -1,0 +1,527 @@
+#include "counterswarm/env/perimeter/perimeter_arena.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace counterswarm::env::perimeter {
+namespace {
+
+constexpr float kTick = -0.005f;
+
+PerimeterConfig Small(int d, int a) {
+  PerimeterConfig c;
+  c.num_defenders = d;
+  c.num_attackers = a;
+  return c;
+}
+
+// An arena with every agent parked far apart: defenders at (−50, 10 i), attackers at
+// (60, 10 j) heading in at 0.1 m/tick. Nothing happens until a test moves someone.
+struct Scripted {
+  explicit Scripted(const PerimeterConfig& c) : arena(c), zeros(2 * c.num_defenders, 0.f) {
+    Rng rng(1);
+    arena.Reset(rng);
+    for (int i = 0; i < c.num_defenders; ++i) arena.SetDefender(i, -50.f, 10.f * i);
+    for (int j = 0; j < c.num_attackers; ++j) arena.SetAttacker(j, 60.f, 10.f * j);
+  }
+  StepResult Step() { return arena.Step(zeros.data()); }
+  PerimeterArena arena;
+  std::vector<float> zeros;
+};
+
+TEST(PerimeterArena, TickPenaltyToEveryDefender) {
+  Scripted s(Small(3, 2));
+  const StepResult r = s.Step();
+  EXPECT_FALSE(r.terminated || r.truncated);
+  EXPECT_EQ(r.interdictions, 0);
+  for (float x : s.arena.rewards()) EXPECT_FLOAT_EQ(x, kTick);
+  EXPECT_NEAR(s.arena.episode_team_reward(), 3 * kTick, 1e-7);
+  EXPECT_EQ(s.arena.tick(), 1);
+}
+
+TEST(PerimeterArena, StraightAttackersFlyAtMaxSpeedToTheCentre) {
+  Scripted s(Small(1, 1));
+  s.arena.SetAttacker(0, 30.f, 40.f);  // 50 m out
+  EXPECT_NEAR(s.arena.attacker_vx()[0], -0.6f, 1e-6);
+  EXPECT_NEAR(s.arena.attacker_vy()[0], -0.8f, 1e-6);
+  for (int k = 0; k < 10; ++k) s.Step();
+  EXPECT_NEAR(std::hypot(s.arena.attacker_x()[0], s.arena.attacker_y()[0]), 49.0, 1e-4);
+  EXPECT_NEAR(s.arena.attacker_y()[0] / s.arena.attacker_x()[0], 4.0 / 3.0, 1e-5);
+}
+
+TEST(PerimeterArena, InterdictionCreditsTheResponsibleDefender) {
+  Scripted s(Small(3, 2));
+  s.arena.SetDefender(1, 10.f, 0.f);
+  s.arena.SetAttacker(0, 10.4f, 0.f);  // moves to 10.3 first: 0.3 m from defender 1
+  const StepResult r = s.Step();
+  EXPECT_EQ(r.interdictions, 1);
+  ASSERT_EQ(s.arena.interdictions().size(), 1u);
+  EXPECT_EQ(s.arena.interdictions()[0].defender, 1);
+  EXPECT_EQ(s.arena.interdictions()[0].attacker, 0);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[0], kTick);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[1], 5.f + kTick);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[2], kTick);
+  EXPECT_EQ(s.arena.attacker_alive()[0], 0);
+  EXPECT_EQ(s.arena.num_alive_attackers(), 1);
+  EXPECT_FALSE(r.terminated);
+  EXPECT_EQ(s.arena.episode_interdictions(), 1);
+}
+
+TEST(PerimeterArena, JustOutsideTheRadiusIsNoInterdiction) {
+  Scripted s(Small(1, 2));
+  s.arena.SetDefender(0, 10.f, 0.f);
+  s.arena.SetAttacker(0, 10.f, 0.61f);  // moves 0.1 m towards the origin: stays > 0.5 m away
+  EXPECT_EQ(s.Step().interdictions, 0);
+}
+
+TEST(PerimeterArena, ContestedAttackerGoesToTheClosestDefender) {
+  Scripted s(Small(3, 2));
+  s.arena.SetAttacker(0, 10.1f, 0.f);  // at (10, 0) after its move
+  s.arena.SetDefender(0, 10.f, 0.4f);
+  s.arena.SetDefender(2, 10.f, -0.2f);  // closer
+  s.Step();
+  ASSERT_EQ(s.arena.interdictions().size(), 1u);
+  EXPECT_EQ(s.arena.interdictions()[0].defender, 2);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[2], 5.f + kTick);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[0], kTick);
+}
+
+TEST(PerimeterArena, ExactTieGoesToTheLowerDefenderIndex) {
+  Scripted s(Small(3, 2));
+  s.arena.SetAttacker(0, 10.1f, 0.f);
+  s.arena.SetDefender(2, 10.f, 0.25f);
+  s.arena.SetDefender(1, 10.f, -0.25f);
+  s.Step();
+  ASSERT_EQ(s.arena.interdictions().size(), 1u);
+  EXPECT_EQ(s.arena.interdictions()[0].defender, 1);
+}
+
+TEST(PerimeterArena, OneAttackerPerDefenderPerTick) {
+  Scripted s(Small(1, 3));
+  s.arena.SetDefender(0, 10.f, 0.f);
+  s.arena.SetAttacker(0, 10.1f, 0.3f);   // both within the radius after moving
+  s.arena.SetAttacker(1, 10.1f, -0.1f);  // closer
+  StepResult r = s.Step();
+  EXPECT_EQ(r.interdictions, 1);
+  EXPECT_EQ(s.arena.interdictions()[0].attacker, 1);
+  EXPECT_EQ(s.arena.attacker_alive()[0], 1);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[0], 5.f + kTick);
+  // The other one falls the next tick (still within reach).
+  r = s.Step();
+  EXPECT_EQ(r.interdictions, 1);
+  EXPECT_EQ(s.arena.interdictions()[0].attacker, 0);
+}
+
+TEST(PerimeterArena, TwoDefendersTwoAttackersBothFall) {
+  // Closest pair first: defender 0 is closest to both attackers and takes attacker 1 (the
+  // closer); defender 1 then takes attacker 0 — both fall in one tick.
+  Scripted s(Small(2, 3));
+  s.arena.SetAttacker(0, 10.1f, 0.f);   // (10, 0) after moving
+  s.arena.SetAttacker(1, 10.1f, 0.3f);  // ≈ (10.0, 0.297)
+  s.arena.SetDefender(0, 10.f, 0.15f);
+  s.arena.SetDefender(1, 10.3f, 0.3f);
+  EXPECT_EQ(s.Step().interdictions, 2);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[0], 5.f + kTick);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[1], 5.f + kTick);
+  std::vector<std::pair<int, int>> got;
+  for (auto x : s.arena.interdictions()) got.push_back({x.defender, x.attacker});
+  EXPECT_EQ(got, (std::vector<std::pair<int, int>>{{0, 1}, {1, 0}}));
+}
+
+TEST(PerimeterArena, WinWhenTheLastAttackerFalls) {
+  Scripted s(Small(2, 1));
+  s.arena.SetDefender(0, 10.f, 0.f);
+  s.arena.SetAttacker(0, 10.2f, 0.f);
+  const StepResult r = s.Step();
+  EXPECT_TRUE(r.win && r.terminated);
+  EXPECT_FALSE(r.loss || r.truncated);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[0], 5.f + kTick + 100.f);
+  EXPECT_FLOAT_EQ(s.arena.rewards()[1], kTick + 100.f);
+  EXPECT_NEAR(s.arena.episode_team_reward(), 205.f + 2 * kTick, 1e-4);
+  EXPECT_TRUE(s.arena.done());
+}
+
+TEST(PerimeterArena, LossWhenAnAttackerEntersTheRegion) {
+  Scripted s(Small(2, 2));
+  const float R = static_cast<float>(s.arena.config().region_radius_m);
+  s.arena.SetAttacker(1, 0.f, R + 0.05f);  // at R − 0.05 after moving
+  const StepResult r = s.Step();
+  EXPECT_TRUE(r.loss && r.terminated);
+  EXPECT_FALSE(r.win || r.truncated);
+  for (float x : s.arena.rewards()) EXPECT_FLOAT_EQ(x, kTick - 100.f);
+}
+
+TEST(PerimeterArena, NotYetInTheRegionIsNoLoss) {
+  Scripted s(Small(1, 1));
+  const float R = static_cast<float>(s.arena.config().region_radius_m);
+  s.arena.SetAttacker(0, R + 0.15f, 0.f);  // R + 0.05 after moving
+  EXPECT_FALSE(s.Step().terminated);
+  EXPECT_TRUE(s.Step().loss);  // next tick it is in
+}
+
+TEST(PerimeterArena, InterdictionAtTheEdgePreventsTheLoss) {
+  Scripted s(Small(1, 2));
+  const float R = static_cast<float>(s.arena.config().region_radius_m);
+  s.arena.SetAttacker(0, R + 0.05f, 0.f);  // would be inside after its move
+  s.arena.SetDefender(0, R, 0.f);
+  const StepResult r = s.Step();
+  EXPECT_EQ(r.interdictions, 1);
+  EXPECT_FALSE(r.loss);
+}
+
+TEST(PerimeterArena, LossBeatsWinWhenBothCouldApply) {
+  // The last two attackers: one interdicted, one breaching in the same tick → a loss.
+  Scripted s(Small(1, 2));
+  const float R = static_cast<float>(s.arena.config().region_radius_m);
+  s.arena.SetDefender(0, 10.f, 0.f);
+  s.arena.SetAttacker(0, 10.1f, 0.f);
+  s.arena.SetAttacker(1, -R - 0.05f, 0.f);
+  const StepResult r = s.Step();
+  EXPECT_TRUE(r.loss);
+  EXPECT_FALSE(r.win);
+}
+
+TEST(PerimeterArena, TimeLimitTruncates) {
+  PerimeterConfig c = Small(2, 2);
+  c.max_ticks = 3;
+  Scripted s(c);
+  EXPECT_FALSE(s.Step().truncated);
+  EXPECT_FALSE(s.Step().truncated);
+  const StepResult r = s.Step();
+  EXPECT_TRUE(r.truncated);
+  EXPECT_FALSE(r.terminated || r.win || r.loss);
+  for (float x : s.arena.rewards()) EXPECT_FLOAT_EQ(x, kTick);  // no terminal reward
+  EXPECT_TRUE(s.arena.done());
+}
+
+TEST(PerimeterArena, ActionsAreClippedToMaxSpeed) {
+  Scripted s(Small(3, 1));
+  const float step = static_cast<float>(s.arena.config().StepLength());
+  std::vector<float> a = {3.f, 4.f, 0.5f, 0.f, -0.6f, 0.8f};
+  s.arena.Step(a.data());
+  EXPECT_NEAR(s.arena.defender_x()[0], -50.f + 0.6f * step, 1e-5);
+  EXPECT_NEAR(s.arena.defender_y()[0], 0.8f * step, 1e-5);
+  EXPECT_NEAR(s.arena.defender_x()[1], -50.f + 0.5f * step, 1e-5);
+  EXPECT_NEAR(s.arena.defender_x()[2], -50.f - 0.6f * step, 1e-5);
+  EXPECT_NEAR(s.arena.defender_y()[2], 20.f + 0.8f * step, 1e-5);
+}
+
+TEST(PerimeterArena, NonFiniteActionsAreZeroAndCounted) {
+  Scripted s(Small(3, 1));
+  std::vector<float> a = {NAN, 1.f, 1.f, INFINITY, 1.f, 0.f};
+  s.arena.Step(a.data());
+  EXPECT_EQ(s.arena.sanitized_actions(), 2);
+  EXPECT_FLOAT_EQ(s.arena.defender_x()[0], -50.f);
+  EXPECT_FLOAT_EQ(s.arena.defender_y()[0], 0.f);
+  EXPECT_FLOAT_EQ(s.arena.defender_y()[1], 10.f);
+  EXPECT_GT(s.arena.defender_x()[2], -50.f);
+  for (float x : s.arena.defender_x()) EXPECT_TRUE(std::isfinite(x));
+  std::vector<float> obs_self(6), mates(3 * 2 * 2), mm(3 * 2), foes(3 * 3), fm(3);
+  s.arena.WriteObservation({obs_self.data(), mates.data(), mm.data(), foes.data(), fm.data()});
+  for (float x : obs_self) EXPECT_TRUE(std::isfinite(x));
+}
+
+TEST(PerimeterArenaDeathTest, StepAfterTheEndAborts) {
+  PerimeterConfig c = Small(1, 1);
+  c.max_ticks = 1;
+  Scripted s(c);
+  s.Step();
+  EXPECT_DEATH(s.Step(), "call Reset");
+}
+
+TEST(PerimeterArena, SpawnDensityIsConstantAcrossN) {
+  // Points uniform in a disc of radius c·sqrt(N): all inside, half of them within r/√2,
+  // so N / (π r²) is the same for every N.
+  for (int n : {10, 100, 1000}) {
+    PerimeterConfig c = Small(n, n);
+    PerimeterArena arena(c);
+    const double rd = c.SpawnRadius(n);
+    const double dist = c.EffectiveSpawnDistance();
+    int inner_d = 0, inner_a = 0, total = 0;
+    for (int seed = 0; seed < 4000 / n + 1; ++seed) {
+      Rng rng(seed);
+      arena.Reset(rng);
+      for (int i = 0; i < n; ++i) {
+        const double r = std::hypot(arena.defender_x()[i], arena.defender_y()[i]);
+        ASSERT_LE(r, rd + 1e-4);
+        inner_d += r <= rd / std::sqrt(2.0);
+        const double ra = std::hypot(arena.attacker_x()[i] - dist, arena.attacker_y()[i]);
+        ASSERT_LE(ra, rd + 1e-4);
+        inner_a += ra <= rd / std::sqrt(2.0);
+      }
+      total += n;
+    }
+    EXPECT_NEAR(static_cast<double>(inner_d) / total, 0.5, 0.03) << n;
+    EXPECT_NEAR(static_cast<double>(inner_a) / total, 0.5, 0.03) << n;
+    // Attackers never spawn inside the region.
+    for (int j = 0; j < n; ++j)
+      EXPECT_GT(std::hypot(arena.attacker_x()[j], arena.attacker_y()[j]), c.region_radius_m);
+  }
+}
+
+TEST(PerimeterArena, AttackerSpawnCentreFollowsTheBearing) {
+  PerimeterConfig c = Small(3, 3);
+  c.attackers.bearing_deg = 90;
+  PerimeterArena arena(c);
+  Rng rng(5);
+  arena.Reset(rng);
+  EXPECT_NEAR(arena.attacker_spawn_x(), 0.f, 1e-5);
+  EXPECT_NEAR(arena.attacker_spawn_y(), 20.f, 1e-5);
+  c.attackers.random_bearing = true;
+  PerimeterArena random_arena(c);
+  std::vector<float> angles;
+  for (int k = 0; k < 50; ++k) {
+    random_arena.Reset(rng);
+    angles.push_back(std::atan2(random_arena.attacker_spawn_y(), random_arena.attacker_spawn_x()));
+    EXPECT_NEAR(std::hypot(random_arena.attacker_spawn_x(), random_arena.attacker_spawn_y()), 20.f,
+                1e-4);
+  }
+  EXPECT_GT(*std::max_element(angles.begin(), angles.end()) -
+                *std::min_element(angles.begin(), angles.end()),
+            4.0);
+}
+
+TEST(PerimeterArena, SpreadAttackersFanOutWithinTheAngle) {
+  PerimeterConfig c = Small(1, 200);
+  c.attackers.strategy = "spread";
+  c.attackers.spread_angle_deg = 120;
+  PerimeterArena arena(c);
+  Rng rng(2);
+  arena.Reset(rng);
+  std::vector<float> zeros(2, 0.f);
+  arena.SetDefender(0, -100.f, 0.f);
+  // Run until every attacker is within 1.2 waypoint radii; check arrival angles.
+  const double wr = c.attackers.spread_waypoint_factor * c.region_radius_m;
+  for (int k = 0; k < 160 && !arena.done(); ++k) arena.Step(zeros.data());
+  double lo = 10, hi = -10;
+  for (int j = 0; j < c.num_attackers; ++j) {
+    const double r = std::hypot(arena.attacker_x()[j], arena.attacker_y()[j]);
+    if (r > 1.2 * wr) continue;
+    const double a = std::atan2(arena.attacker_y()[j], arena.attacker_x()[j]);
+    lo = std::min(lo, a);
+    hi = std::max(hi, a);
+    EXPECT_LE(std::abs(a), M_PI / 3 + 0.35) << j;
+  }
+  EXPECT_GT(hi - lo, 1.5);  // a fan of ~120°, not a single line
+}
+
+TEST(PerimeterArena, SwerveAttackersTurnAwayFromANearDefender) {
+  PerimeterConfig c = Small(1, 1);
+  c.attackers.strategy = "swerve";
+  Scripted s(c);
+  s.arena.SetAttacker(0, 10.f, 0.f);
+  s.arena.SetDefender(0, 9.f, 0.5f);  // ahead, slightly to the left
+  s.Step();
+  EXPECT_LT(s.arena.attacker_y()[0], -0.01f);  // pushed to the right (−y)
+  EXPECT_NEAR(std::hypot(s.arena.attacker_x()[0] - 10.f, s.arena.attacker_y()[0]),
+              c.StepLength(), 1e-5);  // still at max speed
+  // Without a defender nearby it flies straight.
+  s.arena.SetDefender(0, -50.f, 0.f);
+  s.arena.SetAttacker(0, 10.f, 0.f);
+  s.Step();
+  EXPECT_NEAR(s.arena.attacker_y()[0], 0.f, 1e-6);
+}
+
+// --- observations ---
+
+struct Obs {
+  explicit Obs(const PerimeterSpec& s)
+      : self(s.num_defenders * 2),
+        mates(s.num_defenders * s.max_mates * 2),
+        mate_mask(s.num_defenders * s.max_mates),
+        foes(s.num_defenders * s.max_foes * 3),
+        foe_mask(s.num_defenders * s.max_foes) {}
+  PerimeterObsView view() {
+    return {self.data(), mates.data(), mate_mask.data(), foes.data(), foe_mask.data()};
+  }
+  std::vector<float> self, mates, mate_mask, foes, foe_mask;
+};
+
+TEST(PerimeterObservation, IndexOrderLayoutAt3v2) {
+  PerimeterConfig c = Small(3, 2);
+  c.observation.scale_m = 10;
+  Scripted s(c);
+  s.arena.SetDefender(0, 1.f, 2.f);
+  s.arena.SetDefender(1, 3.f, 4.f);
+  s.arena.SetDefender(2, -5.f, 0.f);
+  s.arena.SetAttacker(0, 20.f, 0.f);
+  s.arena.SetAttacker(1, 0.f, 30.f, /*alive=*/false);
+  Obs o(s.arena.spec());
+  s.arena.WriteObservation(o.view());
+  EXPECT_FLOAT_EQ(o.self[2], 0.3f);  // defender 1 self = (3, 4) / 10
+  EXPECT_FLOAT_EQ(o.self[3], 0.4f);
+  // Defender 1's mates: defender 0 then 2, relative to (3, 4).
+  const float* m1 = o.mates.data() + 1 * 2 * 2;
+  EXPECT_FLOAT_EQ(m1[0], -0.2f);
+  EXPECT_FLOAT_EQ(m1[1], -0.2f);
+  EXPECT_FLOAT_EQ(m1[2], -0.8f);
+  EXPECT_FLOAT_EQ(m1[3], -0.4f);
+  EXPECT_FLOAT_EQ(o.mate_mask[2], 1.f);
+  EXPECT_FLOAT_EQ(o.mate_mask[3], 1.f);
+  // Defender 1's foes: attacker 0 live, attacker 1 dead → zeros and mask 0.
+  const float* f1 = o.foes.data() + 1 * 2 * 3;
+  EXPECT_FLOAT_EQ(f1[0], 1.7f);
+  EXPECT_FLOAT_EQ(f1[1], -0.4f);
+  EXPECT_FLOAT_EQ(f1[2], 1.f);
+  EXPECT_FLOAT_EQ(f1[3], 0.f);
+  EXPECT_FLOAT_EQ(f1[4], 0.f);
+  EXPECT_FLOAT_EQ(f1[5], 0.f);
+  EXPECT_FLOAT_EQ(o.foe_mask[2], 1.f);
+  EXPECT_FLOAT_EQ(o.foe_mask[3], 0.f);
+  // Absolute coordinates.
+  c.observation.absolute = true;
+  Scripted a(c);
+  a.arena.SetDefender(1, 3.f, 4.f);
+  a.arena.SetAttacker(0, 20.f, 0.f);
+  Obs oa(a.arena.spec());
+  a.arena.WriteObservation(oa.view());
+  EXPECT_FLOAT_EQ(oa.foes[1 * 6 + 0], 2.f);
+  EXPECT_FLOAT_EQ(oa.foes[1 * 6 + 1], 0.f);
+  EXPECT_FLOAT_EQ(oa.mates[1 * 4 + 0], -5.f);  // defender 0 at (−50, 0)
+}
+
+TEST(PerimeterObservation, HeardMaskHidesUnheardTeammates) {
+  Scripted s(Small(3, 1));
+  std::vector<uint8_t> heard = {0, 1, 0,   // defender 0 heard 1 only
+                                1, 0, 1,   // defender 1 heard both
+                                0, 0, 0};  // defender 2 heard nobody
+  Obs o(s.arena.spec());
+  TeammateLinks links{heard.data()};
+  s.arena.WriteObservation(o.view(), &links);
+  EXPECT_EQ(o.mate_mask, (std::vector<float>{1, 0, 1, 1, 0, 0}));
+  EXPECT_FLOAT_EQ(o.mates[2], 0.f);  // defender 0's slot for defender 2: zeroed
+  EXPECT_FLOAT_EQ(o.mates[3], 0.f);
+  EXPECT_FLOAT_EQ(o.mates[1], 10.f / 20.f);  // defender 0 sees defender 1 at +10 m in y
+}
+
+// Reference for limited sensing: brute force, nearest first (ties by index).
+void BruteForce(const PerimeterArena& a, const TeammateLinks* links, Obs* o) {
+  const auto& s = a.spec();
+  const auto& oc = a.config().observation;
+  const float inv = static_cast<float>(1.0 / oc.scale_m);
+  const double r2 = oc.sensing_radius_m > 0 ? oc.sensing_radius_m * oc.sensing_radius_m : INFINITY;
+  const int D = s.num_defenders;
+  for (int i = 0; i < D; ++i) {
+    const float sx = a.defender_x()[i], sy = a.defender_y()[i];
+    o->self[2 * i] = sx * inv;
+    o->self[2 * i + 1] = sy * inv;
+    std::vector<std::pair<float, int>> m, f;
+    for (int j = 0; j < D; ++j) {
+      if (j == i || (links && !links->heard[i * D + j])) continue;
+      const float dx = a.defender_x()[j] - sx, dy = a.defender_y()[j] - sy;
+      if (dx * dx + dy * dy <= r2) m.push_back({dx * dx + dy * dy, j});
+    }
+    for (int j = 0; j < s.num_attackers; ++j) {
+      if (!a.attacker_alive()[j]) continue;
+      const float dx = a.attacker_x()[j] - sx, dy = a.attacker_y()[j] - sy;
+      if (dx * dx + dy * dy <= r2) f.push_back({dx * dx + dy * dy, j});
+    }
+    std::sort(m.begin(), m.end());
+    std::sort(f.begin(), f.end());
+    for (int k = 0; k < s.max_mates; ++k) {
+      const bool on = k < static_cast<int>(m.size());
+      const int j = on ? m[k].second : 0;
+      o->mates[(i * s.max_mates + k) * 2] = on ? (a.defender_x()[j] - sx) * inv : 0.f;
+      o->mates[(i * s.max_mates + k) * 2 + 1] = on ? (a.defender_y()[j] - sy) * inv : 0.f;
+      o->mate_mask[i * s.max_mates + k] = on;
+    }
+    for (int k = 0; k < s.max_foes; ++k) {
+      const bool on = k < static_cast<int>(f.size());
+      const int j = on ? f[k].second : 0;
+      o->foes[(i * s.max_foes + k) * 3] = on ? (a.attacker_x()[j] - sx) * inv : 0.f;
+      o->foes[(i * s.max_foes + k) * 3 + 1] = on ? (a.attacker_y()[j] - sy) * inv : 0.f;
+      o->foes[(i * s.max_foes + k) * 3 + 2] = on;
+      o->foe_mask[i * s.max_foes + k] = on;
+    }
+  }
+}
+
+TEST(PerimeterObservation, SensingRadiusAndKNearestEqualBruteForce) {
+  struct Case {
+    double radius;
+    int k_mates, k_foes;
+  };
+  for (const Case& cs : {Case{3.0, 0, 0}, Case{0.0, 5, 7}, Case{4.0, 6, 4}, Case{50.0, 3, 3}}) {
+    PerimeterConfig c = Small(300, 300);
+    c.observation.sensing_radius_m = cs.radius;
+    c.observation.max_mates = cs.k_mates;
+    c.observation.max_foes = cs.k_foes;
+    PerimeterArena arena(c);
+    Rng rng(11);
+    arena.Reset(rng);
+    // Bring the swarms together and kill some attackers so the sets are mixed.
+    for (int j = 0; j < 300; ++j) {
+      arena.SetAttacker(j, static_cast<float>(rng.Uniform(-15, 15)),
+                        static_cast<float>(rng.Uniform(-15, 15)), j % 5 != 0);
+    }
+    std::vector<uint8_t> heard(300 * 300);
+    for (auto& h : heard) h = rng.Bernoulli(0.7);
+    for (const bool with_links : {false, true}) {
+      TeammateLinks links{heard.data()};
+      Obs got(arena.spec()), want(arena.spec());
+      arena.WriteObservation(got.view(), with_links ? &links : nullptr);
+      BruteForce(arena, with_links ? &links : nullptr, &want);
+      EXPECT_EQ(got.self, want.self);
+      EXPECT_EQ(got.mates, want.mates) << cs.radius << " " << with_links;
+      EXPECT_EQ(got.mate_mask, want.mate_mask);
+      EXPECT_EQ(got.foes, want.foes);
+      EXPECT_EQ(got.foe_mask, want.foe_mask);
+    }
+  }
+}
+
+TEST(PerimeterArena, LargeSwarmGridPathMatchesSmallRules) {
+  // 200 v 200 uses the grid for interdictions; a replay of the same moves on the brute-force
+  // rule (checked pair by pair here) must agree on who eliminated whom.
+  PerimeterConfig c = Small(200, 200);
+  PerimeterArena arena(c);
+  Rng rng(4);
+  arena.Reset(rng);
+  for (int j = 0; j < 200; ++j)
+    arena.SetAttacker(j, static_cast<float>(rng.Uniform(5, 15)), static_cast<float>(rng.Uniform(-5, 5)));
+  for (int i = 0; i < 200; ++i)
+    arena.SetDefender(i, static_cast<float>(rng.Uniform(5, 15)), static_cast<float>(rng.Uniform(-5, 5)));
+  std::vector<float> ax(arena.attacker_x().begin(), arena.attacker_x().end());
+  std::vector<float> ay(arena.attacker_y().begin(), arena.attacker_y().end());
+  std::vector<float> zeros(400, 0.f);
+  const StepResult r = arena.Step(zeros.data());
+  EXPECT_GT(r.interdictions, 10);
+  const float r2 = 0.25f;
+  std::vector<int> used(200, 0);
+  for (auto x : arena.interdictions()) {
+    EXPECT_EQ(used[x.defender]++, 0);  // one per defender
+    const float dx = arena.defender_x()[x.defender] - arena.attacker_x()[x.attacker];
+    const float dy = arena.defender_y()[x.defender] - arena.attacker_y()[x.attacker];
+    EXPECT_LE(dx * dx + dy * dy, r2 + 1e-5f);
+  }
+  // Maximality of the closest-first matching: no live attacker is within reach of an
+  // unused defender.
+  for (int j = 0; j < 200; ++j) {
+    if (!arena.attacker_alive()[j]) continue;
+    for (int i = 0; i < 200; ++i) {
+      if (used[i]) continue;
+      const float dx = arena.defender_x()[i] - arena.attacker_x()[j];
+      const float dy = arena.defender_y()[i] - arena.attacker_y()[j];
+      EXPECT_GT(dx * dx + dy * dy, r2) << i << " " << j;
+    }
+  }
+}
+
+TEST(PerimeterArena, ResetIsDeterministicAndHashChanges) {
+  PerimeterArena a(Small(10, 10)), b(Small(10, 10));
+  Rng r1(42), r2(42);
+  a.Reset(r1);
+  b.Reset(r2);
+  EXPECT_EQ(a.StateHash(), b.StateHash());
+  std::vector<float> zeros(20, 0.f);
+  a.Step(zeros.data());
+  EXPECT_NE(a.StateHash(), b.StateHash());
+  b.Step(zeros.data());
+  EXPECT_EQ(a.StateHash(), b.StateHash());
+}
+
+}  // namespace
+}  // namespace counterswarm::env::perimeter
