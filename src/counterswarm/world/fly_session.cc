@@ -1,0 +1,245 @@
+#include "counterswarm/world/fly_session.h"
+
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "counterswarm/common/check.h"
+#include "counterswarm/common/thread_pool.h"
+#include "counterswarm/io/replay.h"
+#include "counterswarm/world/mission_runner.h"
+#include "counterswarm/world/world.h"
+
+namespace counterswarm::world {
+
+void FlyOptions::Validate() const {
+  ThrowUnless(max_time_s > 0 && max_time_s <= 36000, "fly.max_time_s must be in (0, 36000] s, got {}",
+              max_time_s);
+  ThrowUnless(replay_every_ticks >= 1, "fly.replay_every_ticks must be >= 1, got {}",
+              replay_every_ticks);
+  ThrowUnless(spacing_m > 0, "fly.spacing_m must be > 0, got {}", spacing_m);
+  ThrowUnless(camera_every_s >= 0, "fly.camera_every_s must be >= 0, got {}", camera_every_s);
+}
+
+void FlyConfig::Validate() const {
+  world.Validate();
+  fly.Validate();
+  mission.Validate();
+  ThrowUnless(!world.vehicles.empty(), "the settings list no vehicles ([[vehicles]])");
+}
+
+void MakeDroneRow(WorldSettings* settings, int n, double spacing_m) {
+  ThrowUnless(n >= 1 && n <= 10000, "--drones must be in [1, 10000], got {}", n);
+  ThrowUnless(!settings->vehicles.empty(), "the settings list no vehicles to copy");
+  const VehicleSettings first = settings->vehicles.front();
+  settings->vehicles.clear();
+  for (int k = 0; k < n; ++k) {
+    VehicleSettings v = first;
+    v.name = "drone" + std::to_string(k);
+    v.start_m[1] = first.start_m[1] + (k - 0.5 * (n - 1)) * spacing_m;
+    settings->vehicles.push_back(v);
+  }
+}
+
+nlohmann::json SceneToJson(const physics::Scene& scene) {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const auto& b : scene.boxes) {
+    boxes.push_back({{b.min_W.x(), b.min_W.y(), b.min_W.z()}, {b.max_W.x(), b.max_W.y(), b.max_W.z()}});
+  }
+  return {{"ground_z", scene.ground_z},
+          {"has_ground", scene.has_ground},
+          {"boxes", boxes},
+          {"bounds", {{scene.bounds_min_W.x(), scene.bounds_min_W.y(), scene.bounds_min_W.z()},
+                      {scene.bounds_max_W.x(), scene.bounds_max_W.y(), scene.bounds_max_W.z()}}}};
+}
+
+nlohmann::json FlyResult::ToJson() const {
+  nlohmann::json ds = nlohmann::json::array();
+  for (const auto& d : drones) {
+    ds.push_back({{"name", d.name},
+                  {"distance_m", d.distance_m},
+                  {"max_speed_mps", d.max_speed_mps},
+                  {"crashes", d.crashes},
+                  {"final_position_m", d.final_p_m},
+                  {"steps_succeeded", d.steps_succeeded},
+                  {"steps_total", d.steps_total},
+                  {"completed", d.completed}});
+  }
+  return {{"drones", ds},
+          {"sim_time_s", sim_time_s},
+          {"wall_time_s", wall_time_s},
+          {"real_time_factor", wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0},
+          {"ticks", ticks},
+          {"all_completed", all_completed}};
+}
+
+namespace {
+
+nlohmann::json EventJson(const WorldEvent& e, const World& world) {
+  nlohmann::json j = {{"type", EventKindName(e.kind)}, {"agent", e.drone}, {"t", e.time_s}};
+  if (e.kind != WorldEvent::Kind::kLanded) j["impact_speed"] = e.impact_speed_mps;
+  if (e.kind == WorldEvent::Kind::kCrash) {
+    j["with"] = e.other_drone >= 0 ? "drone" : (e.box_index >= 0 ? "box" : "ground");
+    if (e.box_index >= 0) j["box"] = e.box_index;
+    if (e.other_drone >= 0) j["other"] = e.other_drone;
+  }
+  return j;
+}
+
+void RecordFrame(const World& world, io::ReplayWriter* w, std::vector<double>* scratch) {
+  const int n = world.num_drones();
+  w->BeginFrame(world.time_s());
+  auto put = [&](const char* name, int dim, auto fill) {
+    scratch->assign(static_cast<size_t>(n) * dim, 0.0);
+    for (int i = 0; i < n; ++i) fill(world.state(i), scratch->data() + static_cast<size_t>(i) * dim);
+    w->Set(name, *scratch);
+  };
+  put("position", 3, [](const physics::QuadrotorState& x, double* o) {
+    o[0] = x.p_WB.x(), o[1] = x.p_WB.y(), o[2] = x.p_WB.z();
+  });
+  put("orientation", 4, [](const physics::QuadrotorState& x, double* o) {
+    o[0] = x.q_WB.w(), o[1] = x.q_WB.x(), o[2] = x.q_WB.y(), o[3] = x.q_WB.z();
+  });
+  put("velocity", 3, [](const physics::QuadrotorState& x, double* o) {
+    o[0] = x.v_WB.x(), o[1] = x.v_WB.y(), o[2] = x.v_WB.z();
+  });
+  put("motor", 4, [](const physics::QuadrotorState& x, double* o) {
+    for (int r = 0; r < 4; ++r) o[r] = x.motor[r];
+  });
+  put("alive", 1, [](const physics::QuadrotorState& x, double* o) {
+    o[0] = (x.crashed || x.invalid) ? 0.0 : 1.0;
+  });
+}
+
+void Snapshot(const World& world, const std::vector<int>& camera_drones,
+              const WorldSettings& settings, const std::filesystem::path& dir,
+              std::vector<std::filesystem::path>* files) {
+  std::filesystem::create_directories(dir);
+  CameraImage img;
+  for (int i : camera_drones) {
+    const CameraConfig& cam = settings.vehicles[i].camera;
+    world.RenderCamera(i, cam, &img);
+    const std::string stem = fmt::format("{}_t{:06.1f}", world.name(i), world.time_s());
+    const auto depth = dir / (stem + "_depth.png");
+    const auto seg = dir / (stem + "_segmentation.png");
+    const auto depth_prev = dir / (stem + "_depth_preview.png");
+    const auto seg_prev = dir / (stem + "_segmentation_preview.png");
+    WriteDepthPng(depth, img);
+    WriteSegmentationPng(seg, img);
+    WriteDepthPreviewPng(depth_prev, img, std::min(cam.max_range_m, 50.0));
+    WriteSegmentationPreviewPng(seg_prev, img);
+    files->insert(files->end(), {depth, seg, depth_prev, seg_prev});
+  }
+}
+
+}  // namespace
+
+FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
+                 const nlohmann::json& resolved_config) {
+  config.Validate();
+  ThreadPool pool(config.world.threads);
+  World world(config.world, &pool);
+  const int n = world.num_drones();
+
+  std::vector<MissionRunner> runners;
+  runners.reserve(n);
+  for (int i = 0; i < n; ++i) runners.emplace_back(config.mission, &world, i);
+
+  std::vector<io::ReplayAgent> agents;
+  for (int i = 0; i < n; ++i) {
+    agents.push_back({i, 0, "quadrotor", world.airframe(i).collision_radius_m});
+  }
+  io::ReplayWriter replay("fly", world.tick_s() * config.fly.replay_every_ticks,
+                          config.world.seed, agents);
+  for (const auto& [name, dim] : std::vector<std::pair<std::string, int>>{
+           {"position", 3}, {"orientation", 4}, {"velocity", 3}, {"motor", 4}, {"alive", 1}}) {
+    replay.AddChannel(name, dim);
+  }
+  replay.SetConfig(resolved_config);
+  nlohmann::json scene = SceneToJson(world.scene());
+  nlohmann::json names = nlohmann::json::array();
+  for (int i = 0; i < n; ++i) names.push_back(world.name(i));
+  scene["agent_names"] = names;
+  replay.SetScene(scene);
+
+  std::vector<int> camera_drones;
+  for (int i = 0; i < n; ++i) {
+    if (config.world.vehicles[i].camera.enabled) camera_drones.push_back(i);
+  }
+  const int64_t camera_every =
+      config.fly.camera_every_s > 0
+          ? std::max<int64_t>(1, std::llround(config.fly.camera_every_s / world.tick_s()))
+          : 0;
+
+  FlyResult result;
+  result.drones.resize(n);
+  std::vector<Eigen::Vector3d> last_p(n);
+  for (int i = 0; i < n; ++i) {
+    result.drones[i].name = world.name(i);
+    last_p[i] = world.state(i).p_WB;
+  }
+  std::vector<double> scratch;
+  std::vector<nlohmann::json> pending_events;
+  int64_t last_snapshot_tick = -1;
+  RecordFrame(world, &replay, &scratch);
+
+  const int64_t max_ticks = std::llround(config.fly.max_time_s / world.tick_s());
+  const auto wall_start = std::chrono::steady_clock::now();
+  while (world.tick() < max_ticks) {
+    bool all_done = true;
+    for (auto& r : runners) {
+      r.Update();
+      all_done = all_done && r.finished();
+    }
+    if (all_done) break;
+    world.Step(1);
+    for (const WorldEvent& e : world.events()) {
+      pending_events.push_back(EventJson(e, world));
+      if (e.kind != WorldEvent::Kind::kLanded) ++result.drones[e.drone].crashes;
+    }
+    for (int i = 0; i < n; ++i) {
+      const physics::QuadrotorState& x = world.state(i);
+      result.drones[i].distance_m += (x.p_WB - last_p[i]).norm();
+      result.drones[i].max_speed_mps = std::max(result.drones[i].max_speed_mps, x.v_WB.norm());
+      last_p[i] = x.p_WB;
+    }
+    if (world.tick() % config.fly.replay_every_ticks == 0) {
+      RecordFrame(world, &replay, &scratch);
+      for (auto& e : pending_events) replay.AddEvent(std::move(e));
+      pending_events.clear();
+    }
+    if (camera_every > 0 && !camera_drones.empty() && world.tick() % camera_every == 0) {
+      Snapshot(world, camera_drones, config.world, out_dir / "camera", &result.camera_files);
+      last_snapshot_tick = world.tick();
+    }
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (world.tick() % config.fly.replay_every_ticks != 0 || !pending_events.empty()) {
+    RecordFrame(world, &replay, &scratch);  // the final state is always in the replay
+    for (auto& e : pending_events) replay.AddEvent(std::move(e));
+  }
+  if (!camera_drones.empty() && last_snapshot_tick != world.tick()) {
+    Snapshot(world, camera_drones, config.world, out_dir / "camera", &result.camera_files);
+  }
+
+  result.ticks = world.tick();
+  result.sim_time_s = world.time_s();
+  result.all_completed = true;
+  for (int i = 0; i < n; ++i) {
+    DroneSummary& d = result.drones[i];
+    const auto& p = world.state(i).p_WB;
+    d.final_p_m = {p.x(), p.y(), p.z()};
+    d.steps_total = static_cast<int>(config.mission.steps.size());
+    for (const auto& o : runners[i].outcomes()) d.steps_succeeded += o.succeeded ? 1 : 0;
+    d.completed = runners[i].completed();
+    result.all_completed = result.all_completed && d.completed;
+  }
+  replay.SetOutcome(result.ToJson());
+  std::filesystem::create_directories(out_dir / "replays");
+  result.replay_path = out_dir / "replays" / "flight.json";
+  replay.Save(result.replay_path);
+  return result;
+}
+
+}  // namespace counterswarm::world

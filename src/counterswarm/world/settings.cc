@@ -1,0 +1,40 @@
+#include "counterswarm/world/settings.h"
+
+#include <cmath>
+
+#include "counterswarm/common/check.h"
+#include "counterswarm/common/config.h"
+
+namespace counterswarm::world {
+
+void VehicleSettings::Validate() const {
+  ThrowUnless(!name.empty(), "vehicle name must not be empty");
+  ThrowUnless(!airframe.empty(), "vehicle '{}': airframe must not be empty", name);
+  for (double x : start_m) {
+    ThrowUnless(std::isfinite(x), "vehicle '{}': start_m must be finite numbers", name);
+  }
+  ThrowUnless(std::isfinite(start_yaw_deg), "vehicle '{}': start_yaw_deg must be finite", name);
+  camera.Validate();
+}
+
+void WorldSettings::Validate() const {
+  ThrowUnless(threads >= 1 && threads <= 256, "threads must be in [1, 256], got {}", threads);
+  map.Validate();
+  physics.Validate();
+  control.Validate();
+  ThrowUnless(vehicles.size() <= 100000, "at most 100000 vehicles, got {}", vehicles.size());
+  for (size_t i = 0; i < vehicles.size(); ++i) {
+    try {
+      vehicles[i].Validate();
+    } catch (const Error& e) {
+      throw Error("vehicles[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+}
+
+WorldSettings LoadWorldSettings(const std::filesystem::path& path,
+                                const std::vector<std::string>& overrides) {
+  return config::FromFile<WorldSettings>(path, overrides);
+}
+
+}  // namespace counterswarm::world

@@ -1,0 +1,97 @@
+#include "counterswarm/world/fly_session.h"
+
+#include <gtest/gtest.h>
+
+#include "../io/test_dir.h"
+#include "counterswarm/common/config.h"
+#include "counterswarm/io/replay.h"
+
+namespace counterswarm::world {
+namespace {
+
+TEST(FlySession, DefaultMissionCompletesWithoutCrashesAndWritesALoadableReplay) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg;
+  MakeDroneRow(&cfg.world, 2, cfg.fly.spacing_m);
+  const FlyResult r = RunFly(cfg, dir.path(), {{"note", "test"}});
+  ASSERT_EQ(r.drones.size(), 2u);
+  EXPECT_TRUE(r.all_completed);
+  for (const auto& d : r.drones) {
+    EXPECT_EQ(d.crashes, 0) << d.name;
+    EXPECT_TRUE(d.completed) << d.name;
+    EXPECT_GT(d.distance_m, 40.0) << d.name;  // the square is 4 x 10 m plus climbs
+    EXPECT_GT(d.max_speed_mps, 1.0);
+    EXPECT_LT(d.max_speed_mps, 6.5);
+    EXPECT_LT(d.final_p_m[2], 0.3) << "landed";
+  }
+  const io::Replay replay = io::LoadReplay(r.replay_path);
+  EXPECT_EQ(replay.env, "fly");
+  EXPECT_EQ(replay.agents.size(), 2u);
+  EXPECT_EQ(replay.channels.at("position"), 3);
+  EXPECT_EQ(replay.channels.at("orientation"), 4);
+  EXPECT_EQ(replay.channels.at("velocity"), 3);
+  EXPECT_EQ(replay.channels.at("motor"), 4);
+  EXPECT_GT(replay.num_frames(), 100);
+  EXPECT_EQ(replay.scene["boxes"].size(), static_cast<size_t>(cfg.world.map.num_blocks));
+  EXPECT_EQ(replay.config["note"], "test");
+  EXPECT_NEAR(replay.t.back(), r.sim_time_s, 1e-9);
+  int landed = 0, crashes = 0;
+  for (const auto& frame : replay.events) {
+    for (const auto& e : frame) {
+      landed += e["type"] == "landed";
+      crashes += e["type"] == "crash";
+    }
+  }
+  EXPECT_EQ(landed, 2);
+  EXPECT_EQ(crashes, 0);
+  EXPECT_TRUE(replay.outcome["all_completed"].get<bool>());
+  // Last frame: drone 0 on the ground near its start (0, -1.5).
+  const auto& last = replay.frames.at("position").back();
+  EXPECT_NEAR(last[1], -1.5, 0.6);
+}
+
+TEST(FlySession, CameraSnapshotsAreWritten) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg = config::FromString<FlyConfig>(R"(
+[fly]
+max_time_s = 3.0
+camera_every_s = 1.0
+[[vehicles]]
+[vehicles.camera]
+enabled = true
+width = 16
+height = 12
+[mission]
+[[mission.steps]]
+action = "takeoff"
+[[mission.steps]]
+action = "hover"
+duration_s = 10.0
+)");
+  const FlyResult r = RunFly(cfg, dir.path());
+  EXPECT_FALSE(r.all_completed) << "3 s are too short for the mission";
+  EXPECT_NEAR(r.sim_time_s, 3.0, 1e-9);
+  // Periodic snapshots at 1, 2 and 3 s (the last one is also the end), 4 files each.
+  EXPECT_EQ(r.camera_files.size(), 12u);
+  for (const auto& f : r.camera_files) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+}
+
+TEST(FlySession, ConfigErrorsNameTheKey) {
+  try {
+    config::FromString<FlyConfig>("[fly]\nmax_time = 3.0\n", "s.toml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("s.toml:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fly.max_time"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(config::FromString<FlyConfig>("[mission]\nframe = \"sky\"\n"), Error);
+}
+
+TEST(FlySession, CommittedFlyDefaultMatchesTheBuiltInDefaults) {
+  const FlyConfig file =
+      config::FromFile<FlyConfig>(std::string(CS_SOURCE_DIR) + "/configs/fly-default.toml");
+  EXPECT_EQ(config::ToTomlString(file), config::ToTomlString(FlyConfig{}));
+}
+
+}  // namespace
+}  // namespace counterswarm::world
