@@ -25,3 +25,10 @@ if(TARGET cs_world)
   set_tests_properties(cli_fly_bad_key PROPERTIES
                        PASS_REGULAR_EXPRESSION "error: .*map.num_blokcs")
 endif()
+if(TARGET cs_world)
+  add_test(NAME cli_fly_survey
+           COMMAND counterswarm fly --mission ${CMAKE_SOURCE_DIR}/configs/missions/survey.toml
+                   --drones 3 --threads 2 --out ${CMAKE_BINARY_DIR}/test-runs/fly-survey)
+  set_tests_properties(cli_fly_survey PROPERTIES
+                       PASS_REGULAR_EXPRESSION "mission completed: all drones")
+endif()
