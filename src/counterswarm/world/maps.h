@@ -22,8 +22,9 @@ struct MapConfig {
   std::string name = "blocks";  // "empty" or "blocks"
   uint64_t seed = 1;            // seed of the block field (blocks map only)
   int num_blocks = 24;          // boxes to place; 24 gives a field that is busy but passable
-  double field_half_extent_m = 40.0;  // m, boxes lie inside |x|,|y| <= this
-  double clear_radius_m = 15.0;       // m, no box closer to the origin (spawn area)
+  double field_half_extent_m = 45.0;  // m, boxes lie inside |x|,|y| <= this
+  double clear_radius_m = 20.0;       // m, no box closer to the origin (spawn area; holds
+                                      // the default square mission of up to 4 drones)
   std::array<double, 2> block_size_m = {2.0, 6.0};     // m, [min, max] side length (x and y)
   std::array<double, 2> block_height_m = {4.0, 14.0};  // m, [min, max] height above ground
   double min_gap_m = 2.0;       // m, free space between any two boxes
