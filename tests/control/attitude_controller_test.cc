@@ -42,5 +42,16 @@ TEST(AttitudeController, ErrorIsInBodyFrame) {
   EXPECT_NEAR(r.y(), 0, 1e-6);
 }
 
+TEST(AttitudeController, HeadingFormMatchesAngleForm) {
+  AttitudeControllerParams p;
+  const Eigen::Quaterniond q = math::QuatFromEuler(0.05, -0.1, 2.9);
+  for (double yaw : {-3.0, -1.0, 0.0, 0.4, 2.5, 3.1}) {
+    const Eigen::Vector3d a = AttitudeControllerStep(p, 0.2, 0.1, yaw, q);
+    const Eigen::Vector3d b =
+        AttitudeControllerStepHeading(p, 0.2, 0.1, Eigen::Vector2d(std::cos(yaw), std::sin(yaw)), q);
+    EXPECT_NEAR((a - b).norm(), 0.0, 1e-9) << yaw;
+  }
+}
+
 }  // namespace
 }  // namespace counterswarm::control

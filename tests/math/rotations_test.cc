@@ -63,5 +63,27 @@ TEST(Rotations, RotationErrorRecoversAxisAngle) {
   EXPECT_NEAR(RotationError(a, a).norm(), 0.0, 1e-15);
 }
 
+TEST(Rotations, FastSinCosMatchesLibm) {
+  for (double x = -2.0; x <= 2.0; x += 0.01) {
+    double s, c;
+    SinCos(x, &s, &c);
+    EXPECT_NEAR(s, std::sin(x), 1e-11) << x;
+    EXPECT_NEAR(c, std::cos(x), 1e-11) << x;
+  }
+}
+
+TEST(Rotations, HeadingOf) {
+  const Eigen::Vector2d h = HeadingOf(QuatFromEuler(0.3, 0.2, 2.0));
+  EXPECT_NEAR(h.x(), std::cos(2.0), 1e-12);
+  EXPECT_NEAR(h.y(), std::sin(2.0), 1e-12);
+}
+
+TEST(Rotations, RotationErrorLargeAndSmallAnglesAgree) {
+  for (double angle : {1e-6, 0.01, 0.3, 0.49, 0.51, 1.0, 3.0}) {
+    const Eigen::Quaterniond b(Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 2, 3).normalized()));
+    EXPECT_NEAR(RotationError(Eigen::Quaterniond::Identity(), b).norm(), angle, 1e-10) << angle;
+  }
+}
+
 }  // namespace
 }  // namespace counterswarm::math

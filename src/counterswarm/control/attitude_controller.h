@@ -33,4 +33,16 @@ Eigen::Vector3d AttitudeControllerStep(const AttitudeControllerParams& params, d
                                        double pitch_rad, double yaw_rad,
                                        const Eigen::Quaterniond& q_WB);
 
+/// As AttitudeControllerStep, with the desired heading given as the yaw quaternion
+/// q_yaw = math::QuatFromYaw(yaw) (callers with a fixed heading compute it once).
+Eigen::Vector3d AttitudeControllerStepYawQuat(const AttitudeControllerParams& params, double roll_rad,
+                                              double pitch_rad, const Eigen::Quaterniond& q_yaw,
+                                              const Eigen::Quaterniond& q_WB);
+
+/// As AttitudeControllerStep, with the desired heading given as the unit vector
+/// (cos yaw, sin yaw) instead of an angle.
+Eigen::Vector3d AttitudeControllerStepHeading(const AttitudeControllerParams& params, double roll_rad,
+                                              double pitch_rad, const Eigen::Vector2d& heading_W,
+                                              const Eigen::Quaterniond& q_WB);
+
 }  // namespace counterswarm::control

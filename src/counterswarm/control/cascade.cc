@@ -188,16 +188,16 @@ physics::MotorCommand CascadeStep(const CascadeParams& params, CascadeState* st,
       st->seq = kHover.seq;
     }
   }
-  const double yaw_now = math::YawOf(x.q_WB);
-
   // New command: capture the anchors.
   if (!st->has_command || cmd->mode != st->mode || cmd->seq != st->seq) {
+    const double yaw_now = math::YawOf(x.q_WB);
     st->has_command = true;
     st->mode = cmd->mode;
     st->seq = cmd->seq;
     st->anchor_p_W = x.p_WB;
     st->anchor_yaw_rad = yaw_now;
     st->yaw_setpoint_rad = yaw_now;
+    st->q_yaw_setpoint = math::QuatFromYaw(yaw_now);
   }
 
   const MixerMatrix mixer = MakeMixer(airframe);
@@ -270,13 +270,22 @@ physics::MotorCommand CascadeStep(const CascadeParams& params, CascadeState* st,
     return physics::MotorCommand{};
   }
 
+  const Eigen::Vector2d heading = math::HeadingOf(x.q_WB);
   const TiltThrottle tt =
-      VelocityControllerStep(params.velocity, &st->velocity, v_cmd, x.v_WB, yaw_now,
+      VelocityControllerStep(params.velocity, &st->velocity, v_cmd, x.v_WB, heading,
                              physics::HoverSignal(airframe), params.attitude.max_tilt_rad, dt);
-  Eigen::Vector3d rates = AttitudeControllerStep(params.attitude, tt.roll_rad, tt.pitch_rad,
-                                                 yaw_rate_mode ? yaw_now : yaw_sp, x.q_WB);
-  if (yaw_rate_mode) rates.z() = cmd->yaw_rate_radps;
-  st->yaw_setpoint_rad = yaw_rate_mode ? yaw_now : yaw_sp;
+  Eigen::Vector3d rates;
+  if (yaw_rate_mode) {
+    // Level the attitude about the current heading; the yaw rate is commanded directly.
+    rates = AttitudeControllerStepHeading(params.attitude, tt.roll_rad, tt.pitch_rad, heading, x.q_WB);
+    rates.z() = cmd->yaw_rate_radps;
+  } else {
+    if (yaw_sp != st->yaw_setpoint_rad) {
+      st->yaw_setpoint_rad = yaw_sp;
+      st->q_yaw_setpoint = math::QuatFromYaw(yaw_sp);
+    }
+    rates = AttitudeControllerStepYawQuat(params.attitude, tt.roll_rad, tt.pitch_rad, st->q_yaw_setpoint, x.q_WB);
+  }
   const Eigen::Vector3d torque = RateControllerStep(params.rate, &st->rate, rates, x.w_WB_B, dt);
   return Mix(mixer, tt.throttle, torque);
 }

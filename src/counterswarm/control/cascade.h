@@ -139,7 +139,8 @@ struct CascadeState {
   uint32_t seq = 0;              // seq of the previous call
   Eigen::Vector3d anchor_p_W = Eigen::Vector3d::Zero();  // m, position captured at command start
   double anchor_yaw_rad = 0;     // rad, heading captured at command start
-  double yaw_setpoint_rad = 0;   // rad, running heading set-point (yaw-rate modes integrate it)
+  double yaw_setpoint_rad = 0;   // rad, heading set-point of the last step
+  Eigen::Quaterniond q_yaw_setpoint = Eigen::Quaterniond::Identity();  // QuatFromYaw(yaw_setpoint_rad), cached
   uint64_t rejected_commands = 0;  // commands with non-finite fields, replaced by hover
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+
 namespace counterswarm::control {
 
 void VelocityControllerParams::Validate() const {
@@ -17,10 +18,10 @@ void VelocityControllerParams::Validate() const {
 
 TiltThrottle VelocityControllerStep(const VelocityControllerParams& params,
                                     VelocityControllerState* state, const Eigen::Vector3d& v_cmd_W,
-                                    const Eigen::Vector3d& v_WB, double yaw_rad,
+                                    const Eigen::Vector3d& v_WB, const Eigen::Vector2d& heading_W,
                                     double hover_signal, double max_tilt_rad, double dt) {
   const Eigen::Vector3d e = v_cmd_W - v_WB;
-  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  const double c = heading_W.x(), s = heading_W.y();
   const Eigen::Vector2d e_h(c * e.x() + s * e.y(), -s * e.x() + c * e.y());  // (forward, left)
   state->integral_xy = (state->integral_xy + dt * params.xy_i * e_h)
                            .cwiseMax(-params.max_integral)
@@ -29,15 +30,20 @@ TiltThrottle VelocityControllerStep(const VelocityControllerParams& params,
   TiltThrottle out;
   out.pitch_rad = a.x();   // nose down accelerates forward
   out.roll_rad = -a.y();   // right side down accelerates right, so left needs negative roll
-  const double tilt = std::hypot(out.roll_rad, out.pitch_rad);
-  if (tilt > max_tilt_rad) {
+  const double tilt2 = out.roll_rad * out.roll_rad + out.pitch_rad * out.pitch_rad;
+  if (tilt2 > max_tilt_rad * max_tilt_rad) {
+    const double tilt = std::sqrt(tilt2);
     out.roll_rad *= max_tilt_rad / tilt;
     out.pitch_rad *= max_tilt_rad / tilt;
   }
 
   double ff = 0;
   if (params.hover_feedforward) {
-    const double cz = std::max(0.5, std::cos(out.roll_rad) * std::cos(out.pitch_rad));
+    // cos(roll) cos(pitch) to 4th order (error < 5e-5 at the 0.57 rad tilt cap): enough
+    // for a feed-forward the PI loop trims anyway.
+    const double r2 = out.roll_rad * out.roll_rad, p2 = out.pitch_rad * out.pitch_rad;
+    const double cr = 1 - r2 * (0.5 - r2 * (1.0 / 24)), cp = 1 - p2 * (0.5 - p2 * (1.0 / 24));
+    const double cz = std::max(0.5, cr * cp);
     ff = hover_signal / cz;
   }
   const double unclamped = ff + params.z_p * e.z() + state->integral_z;

@@ -48,11 +48,12 @@ struct TiltThrottle {
   double throttle = 0;
 };
 
-/// Tilt and throttle that drive v_WB toward v_cmd_W. yaw_rad is the current heading,
-/// hover_signal the airframe's (physics::HoverSignal), max_tilt_rad the attitude cap.
+/// Tilt and throttle that drive v_WB toward v_cmd_W. heading_W is the unit vector
+/// (cos yaw, sin yaw) of the current heading (math::HeadingOf), hover_signal the
+/// airframe's (physics::HoverSignal), max_tilt_rad the attitude cap.
 TiltThrottle VelocityControllerStep(const VelocityControllerParams& params,
                                     VelocityControllerState* state, const Eigen::Vector3d& v_cmd_W,
-                                    const Eigen::Vector3d& v_WB, double yaw_rad,
+                                    const Eigen::Vector3d& v_WB, const Eigen::Vector2d& heading_W,
                                     double hover_signal, double max_tilt_rad, double dt);
 
 }  // namespace counterswarm::control

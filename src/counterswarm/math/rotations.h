@@ -24,11 +24,35 @@ inline double WrapAngle(double a) {
   return a <= -kPi ? a + 2.0 * kPi : a;
 }
 
+/// sin and cos of x, rad. For |x| <= 0.8 a Taylor polynomial (error < 1e-11, no libm call:
+/// the controllers' half-angles live there); std::sin/cos otherwise.
+inline void SinCos(double x, double* s, double* c) {
+  if (x > -0.8 && x < 0.8) {
+    const double x2 = x * x;
+    // Horner form with reciprocal constants (multiplications only; no division in the chain).
+    *s = x * (1 - x2 * (1.0 / 6) * (1 - x2 * (1.0 / 20) * (1 - x2 * (1.0 / 42) * (1 - x2 * (1.0 / 72) *
+                   (1 - x2 * (1.0 / 110) * (1 - x2 * (1.0 / 156)))))));
+    *c = 1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56) *
+                 (1 - x2 * (1.0 / 90) * (1 - x2 * (1.0 / 132) * (1 - x2 * (1.0 / 182)))))));
+  } else {
+    *s = std::sin(x);
+    *c = std::cos(x);
+  }
+}
+
+/// Unit vector (cos yaw, sin yaw) of the heading of q, computed without trigonometry.
+inline Eigen::Vector2d HeadingOf(const Eigen::Quaterniond& q) {
+  Eigen::Vector2d h(1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()), 2.0 * (q.w() * q.z() + q.x() * q.y()));
+  const double n = h.norm();
+  return n > 1e-12 ? Eigen::Vector2d(h / n) : Eigen::Vector2d(1.0, 0.0);
+}
+
 /// Quaternion from intrinsic Z-Y-X Euler angles (roll, pitch, yaw), rad.
 inline Eigen::Quaterniond QuatFromEuler(double roll, double pitch, double yaw) {
-  const double cr = std::cos(0.5 * roll), sr = std::sin(0.5 * roll);
-  const double cp = std::cos(0.5 * pitch), sp = std::sin(0.5 * pitch);
-  const double cy = std::cos(0.5 * yaw), sy = std::sin(0.5 * yaw);
+  double cr, sr, cp, sp, cy, sy;
+  SinCos(0.5 * roll, &sr, &cr);
+  SinCos(0.5 * pitch, &sp, &cp);
+  SinCos(0.5 * yaw, &sy, &cy);
   return Eigen::Quaterniond(cr * cp * cy + sr * sp * sy,   // w
                             sr * cp * cy - cr * sp * sy,   // x
                             cr * sp * cy + sr * cp * sy,   // y
@@ -56,7 +80,9 @@ inline double YawOf(const Eigen::Quaterniond& q) {
 
 /// Quaternion of a pure yaw rotation about world z, rad.
 inline Eigen::Quaterniond QuatFromYaw(double yaw) {
-  return Eigen::Quaterniond(std::cos(0.5 * yaw), 0.0, 0.0, std::sin(0.5 * yaw));
+  double s, c;
+  SinCos(0.5 * yaw, &s, &c);
+  return Eigen::Quaterniond(c, 0.0, 0.0, s);
 }
 
 /// Integrates q by body rates w_B over dt with the exact exponential map of a constant
@@ -68,8 +94,8 @@ inline Eigen::Quaterniond IntegrateBodyRates(const Eigen::Quaterniond& q,
   if (a2 < 0.01) {
     // Taylor series to angle^6 (error < 1e-13 for angle < 0.1): no sin/cos in the hot loop.
     const double x = 0.25 * a2;  // (angle/2)²
-    c = 1.0 - x / 2.0 + x * x / 24.0 - x * x * x / 720.0;
-    s = 0.5 * dt * (1.0 - x / 6.0 + x * x / 120.0 - x * x * x / 5040.0);
+    c = 1.0 - x * (0.5 - x * ((1.0 / 24) - x * (1.0 / 720)));
+    s = 0.5 * dt * (1.0 - x * ((1.0 / 6) - x * ((1.0 / 120) - x * (1.0 / 5040))));
   } else {
     const double angle = std::sqrt(a2);
     c = std::cos(0.5 * angle);
@@ -89,7 +115,16 @@ inline Eigen::Vector3d RotationError(const Eigen::Quaterniond& q_from,
   if (e.w() < 0) e.coeffs() = -e.coeffs();  // shortest way round
   const double vn = e.vec().norm();
   if (vn < 1e-12) return 2.0 * e.vec();
-  const double angle = 2.0 * std::atan2(vn, e.w());
+  // angle = 2 atan2(vn, w); for the small errors of a tracking controller (vn/w < 0.25)
+  // an odd series of atan (error < 1e-10) avoids the libm call.
+  const double t = vn / e.w();
+  double angle;
+  if (e.w() > 0 && t < 0.25) {
+    const double t2 = t * t;
+    angle = 2.0 * t * (1 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9 - t2 * (1.0 / 11 - t2 * (1.0 / 13)))))));
+  } else {
+    angle = 2.0 * std::atan2(vn, e.w());
+  }
   return e.vec() * (angle / vn);
 }
 

@@ -122,8 +122,8 @@ ContactEvent ResolveContacts(const QuadrotorParams& params, const Scene& scene,
   }
 
   // Settle into the landed state.
-  const double tangential = std::hypot(s->v_WB.x(), s->v_WB.y());
-  if (support && std::abs(s->v_WB.z()) <= 1e-12 && tangential < physics.rest_speed_mps &&
+  if (support && std::abs(s->v_WB.z()) <= 1e-12 &&
+      s->v_WB.head<2>().squaredNorm() < physics.rest_speed_mps * physics.rest_speed_mps &&
       lift_W_z_n < params.mass_kg * params.gravity) {
     s->landed = true;
     s->v_WB.setZero();

@@ -116,26 +116,49 @@ void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics,
 }
 
 // Semi-implicit Euler: v first, p with the mean of old and new v (exact for constant
-// force). Rotation is momentum-conserving: the world angular momentum after the torque
-// impulse, L_W = R (I w + tau h), is held fixed over the substep; q is advanced by the
-// exponential map of the midpoint rate w_mid = I^-1 R(q_half)^T L_W, and the new rate is
-// w_new = I^-1 R(q_new)^T L_W. A torque-free body keeps L_W exactly and its energy to
-// second order in h.
+// force). Rotation is momentum-conserving: the body angular momentum after the torque
+// impulse, L_B = I w + tau h, is carried over the substep as a fixed world vector. The
+// attitude advances by the exponential map dq of the midpoint rate w_mid (the rate of L
+// seen from the frame rotated by half a step), and the new rate is w_new = I^-1 dq^-1 L_B.
+// A torque-free body so keeps its world angular momentum exactly and its energy to second
+// order in h; no libm call on the common path.
 void IntegrateEuler(const QuadrotorParams& params, const PhysicsParams& physics,
                     const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
                     const Eigen::Vector3d& tau_rotor_B, double h, QuadrotorState* s) {
-  Eigen::Vector3d F_W, tau_B;
-  Wrench(params, physics, F_rotor_B, tau_rotor_B, s->v_WB, s->q_WB, s->w_WB_B, &F_W, &tau_B);
-  const Eigen::Vector3d v_new = s->v_WB + (h / params.mass_kg) * F_W;
+  const Eigen::Matrix3d R = s->q_WB.toRotationMatrix();
+  Eigen::Vector3d F_B = F_rotor_B;
+  Eigen::Vector3d tau_B = tau_rotor_B;
+  if (physics.drag) {
+    const Eigen::Vector3d v_air_B = R.transpose() * (s->v_WB - physics.wind_W);
+    Eigen::Vector3d Fd, taud;
+    DragWrench(params, v_air_B, s->w_WB_B, &Fd, &taud);
+    F_B += Fd;
+    tau_B += taud;
+  }
+  Eigen::Vector3d a_W = (R * F_B) / params.mass_kg;
+  a_W.z() -= params.gravity;
+  const Eigen::Vector3d v_new = s->v_WB + h * a_W;
   s->p_WB += 0.5 * h * (s->v_WB + v_new);
   s->v_WB = v_new;
+
   const Eigen::Vector3d L_B = params.I_B * s->w_WB_B + h * tau_B;
-  const Eigen::Vector3d L_W = s->q_WB * L_B;
-  const Eigen::Vector3d w_start = I_inv * L_B;
-  const Eigen::Quaterniond q_half = math::IntegrateBodyRates(s->q_WB, w_start, 0.5 * h);
-  const Eigen::Vector3d w_mid = I_inv * (q_half.conjugate() * L_W);
-  s->q_WB = math::IntegrateBodyRates(s->q_WB, w_mid, h);
-  s->w_WB_B = I_inv * (s->q_WB.conjugate() * L_W);
+  // L seen from the frame rotated by theta = w_start h / 2 (second-order rotation).
+  const Eigen::Vector3d theta = (0.5 * h) * (I_inv * L_B);
+  const Eigen::Vector3d txL = theta.cross(L_B);
+  const Eigen::Vector3d L_half = L_B - txL + 0.5 * theta.cross(txL);
+  const Eigen::Vector3d w_mid = I_inv * L_half;
+  const Eigen::Quaterniond q_new = math::IntegrateBodyRates(s->q_WB, w_mid, h);
+  // dq = q^-1 q_new; w_new = I^-1 (dq^-1 L_B) = I^-1 R_new^T R L_B.
+  s->w_WB_B = I_inv * (q_new.toRotationMatrix().transpose() * (R * L_B));
+  s->q_WB = q_new;
+}
+
+// Inverse inertia: three divisions for the usual diagonal tensor.
+inline Eigen::Matrix3d InverseInertia(const Eigen::Matrix3d& I) {
+  if (I(0, 1) == 0 && I(0, 2) == 0 && I(1, 2) == 0 && I(1, 0) == 0 && I(2, 0) == 0 && I(2, 1) == 0) {
+    return I.diagonal().cwiseInverse().asDiagonal();
+  }
+  return I.inverse();
 }
 
 inline bool Healthy(const QuadrotorState& s, const PhysicsParams& physics) {
@@ -158,7 +181,8 @@ int StepQuadrotor(const QuadrotorParams& params, const Scene& scene, const Physi
   UpdateMotors(cmd, MotorLagAlpha(params.motor_tau_s, h), state);
   Eigen::Vector3d F_rotor_B, tau_rotor_B;
   RotorWrench(params, state->motor, &F_rotor_B, &tau_rotor_B);
-  const double lift_W_z = (state->q_WB * F_rotor_B).z();
+  const Eigen::Quaterniond& q = state->q_WB;
+  const double lift_W_z = F_rotor_B.z() * (1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
 
   // A landed vehicle stays exactly put until its rotors lift more than its weight.
   if (state->landed) {
@@ -171,7 +195,7 @@ int StepQuadrotor(const QuadrotorParams& params, const Scene& scene, const Physi
     state->landed = false;
   }
 
-  const Eigen::Matrix3d I_inv = params.I_B.inverse();
+  const Eigen::Matrix3d I_inv = InverseInertia(params.I_B);
   if (physics.integrator == Integrator::kRk4) {
     IntegrateRk4(params, physics, I_inv, F_rotor_B, tau_rotor_B, h, state);
   } else {
