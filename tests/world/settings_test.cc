@@ -120,6 +120,23 @@ TEST(Settings, OutOfRangeValuesAreErrorsNamingTheKey) {
                 .find("camera.fov_deg"),
             std::string::npos);
   EXPECT_NE(LoadError(dir.path() / "missing.toml").find("missing.toml"), std::string::npos);
+  // A vehicle that starts inside a box or outside the bounds is an error naming it.
+  WorldSettings inside;
+  inside.map.name = "empty";
+  inside.vehicles[0].start_m = {0, 0, 500};
+  EXPECT_THROW(World{inside}, Error);
+  WorldSettings boxed;
+  boxed.vehicles[0].name = "boxed";
+  const physics::Scene scene = BuildMap(boxed.map);
+  const physics::Box& b0 = scene.boxes.at(0);
+  boxed.vehicles[0].start_m = {0.5 * (b0.min_W.x() + b0.max_W.x()), 0.5 * (b0.min_W.y() + b0.max_W.y()), 0};
+  try {
+    World w(boxed);
+    FAIL() << "expected an error";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("'boxed'"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("box 0"), std::string::npos) << err.what();
+  }
   // An unknown airframe is reported when the world is built, listing the known ones.
   WorldSettings s;
   s.vehicles[0].airframe = "blimp";

@@ -56,6 +56,14 @@ nlohmann::json SceneToJson(const physics::Scene& scene) {
 nlohmann::json FlyResult::ToJson() const {
   nlohmann::json ds = nlohmann::json::array();
   for (const auto& d : drones) {
+    nlohmann::json steps = nlohmann::json::array();
+    for (const auto& o : d.steps) {
+      steps.push_back({{"action", o.action},
+                       {"succeeded", o.succeeded},
+                       {"timed_out", o.timed_out},
+                       {"start_s", o.start_s},
+                       {"end_s", o.end_s}});
+    }
     ds.push_back({{"name", d.name},
                   {"distance_m", d.distance_m},
                   {"max_speed_mps", d.max_speed_mps},
@@ -63,7 +71,8 @@ nlohmann::json FlyResult::ToJson() const {
                   {"final_position_m", d.final_p_m},
                   {"steps_succeeded", d.steps_succeeded},
                   {"steps_total", d.steps_total},
-                  {"completed", d.completed}});
+                  {"completed", d.completed},
+                  {"steps", steps}});
   }
   return {{"drones", ds},
           {"sim_time_s", sim_time_s},
@@ -231,7 +240,8 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
     const auto& p = world.state(i).p_WB;
     d.final_p_m = {p.x(), p.y(), p.z()};
     d.steps_total = static_cast<int>(config.mission.steps.size());
-    for (const auto& o : runners[i].outcomes()) d.steps_succeeded += o.succeeded ? 1 : 0;
+    d.steps = runners[i].outcomes();
+    for (const auto& o : d.steps) d.steps_succeeded += o.succeeded ? 1 : 0;
     d.completed = runners[i].completed();
     result.all_completed = result.all_completed && d.completed;
   }

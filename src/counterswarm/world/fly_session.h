@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "counterswarm/world/mission.h"
+#include "counterswarm/world/mission_runner.h"
 #include "counterswarm/world/settings.h"
 
 namespace counterswarm::world {
@@ -67,6 +68,7 @@ struct DroneSummary {
   std::array<double, 3> final_p_m = {0, 0, 0};  // m, final position
   int steps_succeeded = 0;
   int steps_total = 0;
+  std::vector<StepOutcome> steps;  // per mission step: action, succeeded, timed_out, times
   bool completed = false;      // every mission step succeeded and no crash
 };
 

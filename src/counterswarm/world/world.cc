@@ -39,6 +39,27 @@ World::World(const WorldSettings& settings, ThreadPool* pool)
     }
     const int id = AddDrone(it->second, settings.control, physics::QuadrotorState{}, v.name);
     const Eigen::Vector3d p(v.start_m[0], v.start_m[1], v.start_m[2]);
+    // A start inside an obstacle or outside the bounds is a settings error, not a crash.
+    const double r = it->second.collision_radius_m;
+    Eigen::Vector3d probe = p;
+    probe.z() = std::max(p.z(), scene_.ground_z + r);
+    for (size_t b = 0; b < scene_.boxes.size(); ++b) {
+      const physics::Box& box = scene_.boxes[b];
+      const Eigen::Vector3d d = (box.min_W - probe).cwiseMax(probe - box.max_W).cwiseMax(0.0);
+      ThrowUnless(d.norm() >= r,
+                  "vehicle '{}' starts at ({}, {}, {}), within its collision radius {} m of box {} "
+                  "([{}, {}, {}]..[{}, {}, {}]); move it (blocks keep map.clear_radius_m = {} m "
+                  "around the origin free) or use fewer drones / a smaller fly.spacing_m",
+                  v.name, p.x(), p.y(), p.z(), r, b, box.min_W.x(), box.min_W.y(), box.min_W.z(),
+                  box.max_W.x(), box.max_W.y(), box.max_W.z(), settings.map.clear_radius_m);
+    }
+    for (int a = 0; a < 3; ++a) {
+      const bool off = scene_.bounds_min_W[a] == scene_.bounds_max_W[a];
+      ThrowUnless(off || (p[a] >= scene_.bounds_min_W[a] && p[a] <= scene_.bounds_max_W[a]),
+                  "vehicle '{}' starts at ({}, {}, {}), outside the world bounds (map.bounds_min_m, "
+                  "map.bounds_max_m)",
+                  v.name, p.x(), p.y(), p.z());
+    }
     PlaceDrone(id, p, v.start_yaw_deg * std::numbers::pi / 180.0,
                /*airborne=*/p.z() > scene_.ground_z + 1e-9);
   }
