@@ -28,12 +28,12 @@ inline double WrapAngle(double a) {
 /// the controllers' half-angles live there); std::sin/cos otherwise.
 inline void SinCos(double x, double* s, double* c) {
   if (x > -0.8 && x < 0.8) {
-    const double x2 = x * x;
-    // Horner form with reciprocal constants (multiplications only; no division in the chain).
-    *s = x * (1 - x2 * (1.0 / 6) * (1 - x2 * (1.0 / 20) * (1 - x2 * (1.0 / 42) * (1 - x2 * (1.0 / 72) *
-                   (1 - x2 * (1.0 / 110) * (1 - x2 * (1.0 / 156)))))));
-    *c = 1 - x2 * 0.5 * (1 - x2 * (1.0 / 12) * (1 - x2 * (1.0 / 30) * (1 - x2 * (1.0 / 56) *
-                 (1 - x2 * (1.0 / 90) * (1 - x2 * (1.0 / 132) * (1 - x2 * (1.0 / 182)))))));
+    // Taylor series in Estrin form (short dependency chains, multiplications only).
+    const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+    *s = x * ((1.0 - x2 * (1.0 / 6)) + x4 * ((1.0 / 120) - x2 * (1.0 / 5040)) +
+              x8 * (((1.0 / 362880) - x2 * (1.0 / 39916800)) + x4 * (1.0 / 6227020800.0)));
+    *c = (1.0 - x2 * 0.5) + x4 * ((1.0 / 24) - x2 * (1.0 / 720)) +
+         x8 * (((1.0 / 40320) - x2 * (1.0 / 3628800)) + x4 * ((1.0 / 479001600.0) - x2 * (1.0 / 87178291200.0)));
   } else {
     *s = std::sin(x);
     *c = std::cos(x);
@@ -103,7 +103,14 @@ inline Eigen::Quaterniond IntegrateBodyRates(const Eigen::Quaterniond& q,
   }
   const Eigen::Quaterniond dq(c, s * w_B.x(), s * w_B.y(), s * w_B.z());
   Eigen::Quaterniond out = q * dq;
-  out.normalize();
+  // Renormalise. |out| is 1 to ~1e-13 (q and dq are unit), so one Newton step of
+  // 1/sqrt, (3 - n²) / 2, is exact to rounding; larger drift gets the full division.
+  const double n2 = out.squaredNorm();
+  if (n2 > 0.999 && n2 < 1.001) {
+    out.coeffs() *= 0.5 * (3.0 - n2);
+  } else {
+    out.normalize();
+  }
   return out;
 }
 
@@ -113,19 +120,19 @@ inline Eigen::Vector3d RotationError(const Eigen::Quaterniond& q_from,
                                      const Eigen::Quaterniond& q_to) {
   Eigen::Quaterniond e = q_from.conjugate() * q_to;
   if (e.w() < 0) e.coeffs() = -e.coeffs();  // shortest way round
-  const double vn = e.vec().norm();
-  if (vn < 1e-12) return 2.0 * e.vec();
-  // angle = 2 atan2(vn, w); for the small errors of a tracking controller (vn/w < 0.25)
-  // an odd series of atan (error < 1e-10) avoids the libm call.
-  const double t = vn / e.w();
-  double angle;
-  if (e.w() > 0 && t < 0.25) {
-    const double t2 = t * t;
-    angle = 2.0 * t * (1 - t2 * (1.0 / 3 - t2 * (1.0 / 5 - t2 * (1.0 / 7 - t2 * (1.0 / 9 - t2 * (1.0 / 11 - t2 * (1.0 / 13)))))));
-  } else {
-    angle = 2.0 * std::atan2(vn, e.w());
+  // result = vec * angle / |vec| with angle = 2 atan2(|vec|, w). For the small errors of a
+  // tracking controller (|vec| < w / 4) use atan(t) / t as an Estrin-form series in
+  // t² = |vec|² / w² (error < 1e-10): no sqrt, no libm call.
+  const double w = e.w(), v2 = e.vec().squaredNorm();
+  if (w > 0 && v2 < 0.0625 * w * w) {
+    const double inv_w = 1.0 / w;
+    const double t2 = v2 * inv_w * inv_w, t4 = t2 * t2, t8 = t4 * t4;
+    const double p = (1.0 - t2 * (1.0 / 3)) + t4 * ((1.0 / 5) - t2 * (1.0 / 7)) +
+                     t8 * (((1.0 / 9) - t2 * (1.0 / 11)) + t4 * (1.0 / 13));
+    return e.vec() * (2.0 * p * inv_w);
   }
-  return e.vec() * (angle / vn);
+  const double vn = std::sqrt(v2);
+  return e.vec() * (2.0 * std::atan2(vn, w) / vn);
 }
 
 }  // namespace counterswarm::math

@@ -80,6 +80,11 @@ ContactEvent ResolveContacts(const QuadrotorParams& params, const Scene& scene,
                              params.ground_clearance_m);
   for (size_t k = 0; k < scene.boxes.size(); ++k) {
     const Box& b = scene.boxes[k];
+    // Cheap rejection on x and y first: most boxes are far away.
+    if (s->p_WB.x() + half.x() <= b.min_W.x() || s->p_WB.x() - half.x() >= b.max_W.x() ||
+        s->p_WB.y() + half.y() <= b.min_W.y() || s->p_WB.y() - half.y() >= b.max_W.y()) {
+      continue;
+    }
     const Eigen::Vector3d lo = (s->p_WB - half).cwiseMax(b.min_W);
     const Eigen::Vector3d hi = (s->p_WB + half).cwiseMin(b.max_W);
     const Eigen::Vector3d overlap = hi - lo;
