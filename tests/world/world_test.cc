@@ -112,6 +112,13 @@ TEST(World, DroneCommandedIntoABoxReportsACrash) {
   EXPECT_GT(crashes[0].impact_speed_mps, w.physics().crash_speed_mps);
   EXPECT_TRUE(w.Sense(0).crashed);
   EXPECT_LT(w.state(0).p_WB.x(), 8.0) << "the drone must stop at the box";
+  const CollisionInfo c = w.Sense(0).collision;
+  EXPECT_TRUE(c.has_collided);
+  EXPECT_EQ(c.box_index, 0);
+  EXPECT_GE(c.tick, crashes[0].tick);
+  w.PlaceDrone(0, {0, 0, 3}, 0.0, true);
+  EXPECT_FALSE(w.Sense(0).collision.has_collided);
+  EXPECT_FALSE(w.Sense(0).crashed);
 }
 
 TEST(World, DronesFlyingIntoEachOtherReportCrashesOnce) {
@@ -141,6 +148,8 @@ TEST(World, DronesFlyingIntoEachOtherReportCrashesOnce) {
   EXPECT_LE(c0, 3) << "one event per contact onset, not one per tick";
   EXPECT_TRUE(w.Sense(0).crashed);
   EXPECT_FALSE(w.Sense(2).crashed);
+  EXPECT_EQ(w.Sense(0).collision.other_drone, 1);
+  EXPECT_FALSE(w.Sense(2).collision.has_collided);
   // Switched off, no drone-drone events.
   World quiet = HoverWorld(EmptyScene(), {{0, 0, 3}, {0.2, 0, 3}});
   quiet.set_drone_collisions(false);

@@ -78,6 +78,7 @@ int World::AddDrone(const physics::QuadrotorParams& airframe,
   commands_.push_back(control::Command::Hover());
   seqs_.push_back(0);
   touching_.push_back(0);
+  collisions_.emplace_back();
   names_.push_back(name.empty() ? "drone" + std::to_string(id) : std::move(name));
   tick_events_.resize(states_.size());
   was_landed_.resize(states_.size());
@@ -121,6 +122,18 @@ void World::Step(int ticks) {
       e.drone = static_cast<int>(i);
       e.tick = tick_;
       e.time_s = now;
+      if (ce.kind == physics::ContactEvent::Kind::kBoxTouch ||
+          ce.kind == physics::ContactEvent::Kind::kCrash ||
+          ce.kind == physics::ContactEvent::Kind::kOutOfBounds) {
+        CollisionInfo& c = collisions_[i];
+        c.has_collided = true;
+        c.crash = ce.kind != physics::ContactEvent::Kind::kBoxTouch;
+        c.tick = tick_;
+        c.time_s = now;
+        c.impact_speed_mps = ce.impact_speed_mps;
+        c.box_index = ce.box_index;
+        c.other_drone = -1;
+      }
       if (ce.kind == physics::ContactEvent::Kind::kCrash) {
         e.kind = WorldEvent::Kind::kCrash;
         e.impact_speed_mps = ce.impact_speed_mps;
@@ -157,6 +170,7 @@ void World::Step(int ticks) {
             e.impact_speed_mps = (states_[i].v_WB - states_[j].v_WB).norm();
             events_.push_back(e);
             states_[i].crashed = true;
+            collisions_[i] = {true, true, tick_, now, e.impact_speed_mps, -1, static_cast<int>(j)};
           }
           break;  // the first overlapping drone (lowest id) is reported
         }
@@ -249,6 +263,7 @@ DroneSensors World::Sense(int drone) const {
   s.landed = x.landed;
   s.crashed = x.crashed;
   s.invalid = x.invalid;
+  s.collision = collisions_[drone];
   s.time_s = x.time_s;
   return s;
 }
@@ -279,6 +294,7 @@ void World::PlaceDrone(int drone, const Eigen::Vector3d& p_W, double yaw_rad, bo
   commands_[drone] = control::Command::Hover();
   commands_[drone].seq = ++seqs_[drone];
   touching_[drone] = 0;
+  collisions_[drone] = CollisionInfo{};
 }
 
 namespace {
@@ -337,15 +353,15 @@ void World::SpawnInRegions(std::span<const SpawnRegion> regions, double min_sepa
 }
 
 WorldSnapshot World::Snapshot() const {
-  return {airframes_, cascade_params_, states_, cascades_, commands_, seqs_, touching_, names_,
-          rng_,       tick_};
+  return {airframes_, cascade_params_, states_, cascades_, commands_, seqs_, touching_,
+          collisions_, names_, rng_, tick_};
 }
 
 void World::Restore(const WorldSnapshot& s) {
   const size_t n = s.states.size();
   ThrowUnless(s.airframes.size() == n && s.cascade_params.size() == n && s.cascades.size() == n &&
                   s.commands.size() == n && s.seqs.size() == n && s.touching.size() == n &&
-                  s.names.size() == n,
+                  s.collisions.size() == n && s.names.size() == n,
               "World::Restore: inconsistent snapshot");
   airframes_ = s.airframes;
   cascade_params_ = s.cascade_params;
@@ -354,6 +370,7 @@ void World::Restore(const WorldSnapshot& s) {
   commands_ = s.commands;
   seqs_ = s.seqs;
   touching_ = s.touching;
+  collisions_ = s.collisions;
   names_ = s.names;
   rng_ = s.rng;
   tick_ = s.tick;

@@ -59,6 +59,19 @@ struct WorldEvent {
 /// Config name of an event kind: "crash", "out_of_bounds", "landed".
 const char* EventKindName(WorldEvent::Kind kind);
 
+/// The latest collision of a drone (AirSim's CollisionInfo): box touches, crashes on the
+/// ground or a box, leaving the bounds, and drone-drone overlaps. Resting on the ground
+/// (and gentle ground touches) do not count. Cleared by PlaceDrone / spawns.
+struct CollisionInfo {
+  bool has_collided = false;      // any collision since the last placement
+  bool crash = false;             // the latest one was a crash (fast impact, drone, bounds)
+  int64_t tick = -1;              // world tick of the latest collision
+  double time_s = 0.0;            // s, world time of the latest collision
+  double impact_speed_mps = 0.0;  // m/s, normal (or relative, for drones) impact speed
+  int box_index = -1;             // box touched/hit, -1 if none
+  int other_drone = -1;           // other drone, -1 if none
+};
+
 /// What a drone senses about itself (ground truth, like AirSim's getMultirotorState).
 struct DroneSensors {
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  // m, position (ENU)
@@ -71,6 +84,7 @@ struct DroneSensors {
   bool landed = false;   // resting on the ground or a box top
   bool crashed = false;  // a crash happened since the last reset (sticky)
   bool invalid = false;  // the state hit NaN/Inf and is frozen
+  CollisionInfo collision;  // the latest collision
   double time_s = 0.0;   // s, simulated time of this drone
 };
 
@@ -91,6 +105,7 @@ struct WorldSnapshot {
   std::vector<control::Command> commands;
   std::vector<uint32_t> seqs;
   std::vector<uint8_t> touching;
+  std::vector<CollisionInfo> collisions;
   std::vector<std::string> names;
   Rng rng;
   int64_t tick = 0;
@@ -201,6 +216,7 @@ class World {
   std::vector<control::Command> commands_;
   std::vector<uint32_t> seqs_;          // last seq handed out by the typed setters
   std::vector<uint8_t> touching_;       // overlapping another drone at the end of last tick
+  std::vector<CollisionInfo> collisions_;  // latest collision per drone
   std::vector<std::string> names_;
   // Scratch of one tick (allocated in AddDrone, not in Step).
   std::vector<physics::ContactEvent> tick_events_;
