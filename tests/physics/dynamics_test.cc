@@ -47,6 +47,21 @@ TEST(Dynamics, HoverHoldsAltitudeWithin1cmFor10s) {
   EXPECT_FALSE(s.landed);
 }
 
+TEST(Dynamics, HoverHoldsForBothThrustModelsAndIntegrators) {
+  for (ThrustModel model : {ThrustModel::kLinear, ThrustModel::kQuadratic}) {
+    for (Integrator integ : {Integrator::kSemiImplicitEuler, Integrator::kRk4}) {
+      QuadrotorParams p = GenericQuad();
+      p.thrust_model = model;
+      PhysicsParams phys;
+      phys.integrator = integ;
+      QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 10), 0);
+      Fly(p, Scene{}, phys, All(HoverSignal(p)), 10.0, &s);
+      EXPECT_NEAR(s.p_WB.z(), 10.0, 0.01) << IntegratorName(integ);
+      EXPECT_LT(s.v_WB.norm(), 1e-3);
+    }
+  }
+}
+
 TEST(Dynamics, FreeFallWithoutDragMatchesHalfGtSquared) {
   const QuadrotorParams p = GenericQuad();
   for (Integrator integ : {Integrator::kSemiImplicitEuler, Integrator::kRk4}) {
