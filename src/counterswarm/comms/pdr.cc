@@ -11,10 +11,15 @@ double FriisRssi_dBm(double d_m, double tx_dbm, double extra_loss_db) {
 }
 
 double PdrFromRssi(double rssi_dbm) {
-  if (!(rssi_dbm > kPdrZeroRssi_dBm)) return 0.0;  // also NaN
-  if (rssi_dbm >= kPdrOneRssi_dBm) return 1.0;
-  const double x = rssi_dbm - kPdrZeroRssi_dBm;  // in (0, 18)
-  const int i = std::min(static_cast<int>(x), static_cast<int>(kPdrTable.size()) - 2);
+  // Branch-free (the RSSI of random links is unpredictable, and mispredicted clipping
+  // branches dominated the link cost): clamp the table coordinate to [0, 18] (NaN -> 0),
+  // then interpolate linearly; the end knots give exactly 0 and 1.
+  constexpr int kLast = static_cast<int>(kPdrTable.size()) - 1;  // 18
+  double x = rssi_dbm - kPdrZeroRssi_dBm;
+  x = std::max(0.0, x);                         // maxsd: NaN -> 0
+  x = std::min(static_cast<double>(kLast), x);  // minsd
+  int i = static_cast<int>(x);
+  i = i < kLast - 1 ? i : kLast - 1;
   const double f = x - i;
   return kPdrTable[i] + f * (kPdrTable[i + 1] - kPdrTable[i]);
 }
