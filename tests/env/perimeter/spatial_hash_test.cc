@@ -13,7 +13,9 @@ namespace {
 std::vector<int> Within(const SpatialHash& h, const std::vector<float>& x,
                         const std::vector<float>& y, float qx, float qy, float r) {
   std::vector<int> out;
-  h.ForEachCandidate(qx, qy, r, [&](int i) {
+  h.ForEachCandidate(qx, qy, r, [&](int i, float px, float py) {
+    EXPECT_EQ(px, x[i]);
+    EXPECT_EQ(py, y[i]);
     const float dx = x[i] - qx, dy = y[i] - qy;
     if (dx * dx + dy * dy <= r * r) out.push_back(i);
   });
@@ -61,7 +63,7 @@ TEST(SpatialHash, EachPointReportedOnce) {
   h.Reserve(100, 0.1f);
   h.Build(x.data(), y.data(), nullptr, 100);
   std::vector<int> seen(100, 0);
-  h.ForEachCandidate(0.5f, -1.f, 10.f, [&](int i) { ++seen[i]; });
+  h.ForEachCandidate(0.5f, -1.f, 10.f, [&](int i, float, float) { ++seen[i]; });
   for (int i = 0; i < 100; ++i) EXPECT_EQ(seen[i], 1) << i;
 }
 
@@ -75,6 +77,33 @@ TEST(SpatialHash, RebuildReplacesPoints) {
   h.Build(x.data(), y.data(), nullptr, 2);
   EXPECT_TRUE(Within(h, x, y, 0, 0, 1).empty());
   EXPECT_EQ(Within(h, x, y, 10, 0, 1), (std::vector<int>{0, 1}));
+}
+
+TEST(SpatialHash, SparsePointsEnlargeTheCellsAndStayExact) {
+  // 10 points over a million metres: the grid cannot afford 0.5 m cells.
+  std::vector<float> x, y;
+  for (int i = 0; i < 10; ++i) {
+    x.push_back(1e5f * i - 3e5f);
+    y.push_back(-7e4f * i);
+  }
+  SpatialHash h;
+  h.Reserve(10, 0.5f);
+  h.Build(x.data(), y.data(), nullptr, 10);
+  EXPECT_GT(h.built_cell(), 0.5f);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(Within(h, x, y, x[i], y[i], 0.5f), std::vector<int>{i});
+  EXPECT_TRUE(Within(h, x, y, 5.f, 5.f, 1.f).empty());
+}
+
+TEST(SpatialHash, EmptyAndFarQueries) {
+  std::vector<float> x = {1, 2}, y = {1, 2};
+  std::vector<uint8_t> none = {0, 0};
+  SpatialHash h;
+  h.Reserve(2, 1.f);
+  h.Build(x.data(), y.data(), none.data(), 2);
+  EXPECT_TRUE(Within(h, x, y, 1, 1, 5).empty());
+  h.Build(x.data(), y.data(), nullptr, 2);
+  EXPECT_TRUE(Within(h, x, y, 1e9f, -1e9f, 1).empty());
+  EXPECT_EQ(Within(h, x, y, 1.5f, 1.5f, 1e9f), (std::vector<int>{0, 1}));
 }
 
 }  // namespace

@@ -165,13 +165,13 @@ void PerimeterArena::MoveAttackers() {
       auto consider = [&](int i) {
         const float dx = ax - def_x_[i], dy = ay - def_y_[i];
         const float d2 = dx * dx + dy * dy;
-        if (d2 < best) {
+        if (d2 < best || (d2 == best && nearest >= 0 && i < nearest)) {  // ties: lower index
           best = d2;
           nearest = i;
         }
       };
       if (use_grid) {
-        def_grid_.ForEachCandidate(ax, ay, rs, consider);
+        def_grid_.ForEachCandidate(ax, ay, rs, [&](int i, float, float) { consider(i); });
       } else {
         for (int i = 0; i < D; ++i) consider(i);
       }
@@ -251,8 +251,8 @@ void PerimeterArena::ResolveInterdictions(StepResult* result) {
     for (int j = 0; j < A; ++j) {
       if (!att_alive_[j]) continue;
       const float ax = att_x_[j], ay = att_y_[j];
-      def_grid_.ForEachCandidate(ax, ay, r, [&](int i) {
-        const float dx = def_x_[i] - ax, dy = def_y_[i] - ay;
+      def_grid_.ForEachCandidate(ax, ay, r, [&](int i, float px, float py) {
+        const float dx = px - ax, dy = py - ay;
         const float d2 = dx * dx + dy * dy;
         if (d2 <= r2) candidates_.push_back({d2, i, j});
       });
@@ -383,12 +383,25 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
   }
   uint64_t* keys = near_key_.data();
   auto select = [&](int count, int limit) {
-    // Puts the `limit` smallest keys first, sorted; returns how many are kept.
+    // Puts the `limit` smallest keys first, sorted; returns how many are kept. Sets are
+    // small (a sensing disc holds ~10–30 agents), so insertion sort beats std::sort there.
     if (count > limit) {
       std::nth_element(keys, keys + limit, keys + count);
       count = limit;
     }
-    std::sort(keys, keys + count);
+    if (count <= 32) {
+      for (int a = 1; a < count; ++a) {
+        const uint64_t k = keys[a];
+        int b = a - 1;
+        while (b >= 0 && keys[b] > k) {
+          keys[b + 1] = keys[b];
+          --b;
+        }
+        keys[b + 1] = k;
+      }
+    } else {
+      std::sort(keys, keys + count);
+    }
     return count;
   };
   for (int i = 0; i < D; ++i) {
@@ -400,16 +413,16 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
     const uint8_t* row = heard ? heard + static_cast<int64_t>(i) * D : nullptr;
     // Teammates.
     int count = 0;
-    auto add_mate = [&](int j) {
+    auto add_mate = [&](int j, float px, float py) {
       if (j == i || (row && !row[j])) return;
-      const float dx = def_x_[j] - sx, dy = def_y_[j] - sy;
+      const float dx = px - sx, dy = py - sy;
       const float d2 = dx * dx + dy * dy;
       if (d2 <= rs2) keys[count++] = NearKey(d2, j);
     };
     if (radius) {
       sense_def_.ForEachCandidate(sx, sy, rs, add_mate);
     } else {
-      for (int j = 0; j < D; ++j) add_mate(j);
+      for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
     }
     count = select(count, M);
     float* mates = out.mates + static_cast<int64_t>(i) * M * 2;
@@ -426,16 +439,16 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
     }
     // Attackers (live only).
     count = 0;
-    auto add_foe = [&](int j) {
-      if (!att_alive_[j]) return;
-      const float dx = att_x_[j] - sx, dy = att_y_[j] - sy;
+    auto add_foe = [&](int j, float px, float py) {
+      const float dx = px - sx, dy = py - sy;
       const float d2 = dx * dx + dy * dy;
       if (d2 <= rs2) keys[count++] = NearKey(d2, j);
     };
     if (radius) {
-      sense_att_.ForEachCandidate(sx, sy, rs, add_foe);
+      sense_att_.ForEachCandidate(sx, sy, rs, add_foe);  // only live attackers are binned
     } else {
-      for (int j = 0; j < A; ++j) add_foe(j);
+      for (int j = 0; j < A; ++j)
+        if (att_alive_[j]) add_foe(j, att_x_[j], att_y_[j]);
     }
     count = select(count, F);
     float* foes = out.foes + static_cast<int64_t>(i) * F * 3;

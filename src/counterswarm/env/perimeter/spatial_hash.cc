@@ -1,6 +1,7 @@
 #include "counterswarm/env/perimeter/spatial_hash.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "counterswarm/common/check.h"
 
@@ -9,48 +10,69 @@ namespace counterswarm::env::perimeter {
 void SpatialHash::Reserve(int capacity, float cell) {
   CS_DEMAND(capacity >= 0 && cell > 0.f, "SpatialHash::Reserve: bad capacity or cell");
   cell_ = cell;
-  inv_cell_ = 1.f / cell;
-  uint32_t buckets = 16;
-  while (buckets < 2u * static_cast<uint32_t>(capacity)) buckets <<= 1;
-  mask_ = buckets - 1;
-  start_.assign(buckets + 1, 0);
+  inv_ = 1.f / cell;
+  max_cells_ = std::max<int64_t>(64, 4 * static_cast<int64_t>(capacity));
+  start_.assign(max_cells_ + 1, 0);
   items_.assign(capacity, 0);
-  bucket_of_.assign(capacity, 0);
-  mark_.assign(buckets, 0);
-  marked_.clear();
-  marked_.reserve(buckets);
+  px_.assign(capacity, 0.f);
+  py_.assign(capacity, 0.f);
+  cell_of_.assign(capacity, 0);
+  num_points_ = 0;
+  nx_ = ny_ = 0;
 }
 
 void SpatialHash::Build(const float* x, const float* y, const uint8_t* include, int n) {
   CS_DEMAND(n <= static_cast<int>(items_.size()), "SpatialHash::Build: more points than reserved");
-  std::fill(start_.begin(), start_.end(), 0);
-  // Count points per bucket (shifted by one for the prefix sum).
+  // Bounding box of the included points.
+  float lx = INFINITY, ly = INFINITY, hx = -INFINITY, hy = -INFINITY;
+  int count = 0;
   for (int i = 0; i < n; ++i) {
     if (include && !include[i]) continue;
-    const uint32_t b = Bucket(CellOf(x[i]), CellOf(y[i]));
-    bucket_of_[i] = b;
-    ++start_[b + 1];
+    lx = std::min(lx, x[i]);
+    hx = std::max(hx, x[i]);
+    ly = std::min(ly, y[i]);
+    hy = std::max(hy, y[i]);
+    ++count;
   }
-  for (size_t b = 1; b < start_.size(); ++b) start_[b] += start_[b - 1];
-  // Stable scatter: use start_[b] as the running cursor, then shift back.
+  num_points_ = count;
+  if (count == 0) {
+    nx_ = ny_ = 0;
+    return;
+  }
+  // Grid dimensions; enlarge the cells when the box would need too many.
+  double c = cell_;
+  for (;;) {
+    nx_ = static_cast<int64_t>((static_cast<double>(hx) - lx) / c) + 1;
+    ny_ = static_cast<int64_t>((static_cast<double>(hy) - ly) / c) + 1;
+    if (nx_ * ny_ <= max_cells_) break;
+    c *= 1.01 * std::sqrt(static_cast<double>(nx_) * static_cast<double>(ny_) /
+                          static_cast<double>(max_cells_));
+  }
+  inv_ = static_cast<float>(1.0 / c);
+  x0_ = lx;
+  y0_ = ly;
+  const int64_t cells = nx_ * ny_;
+  std::fill(start_.begin(), start_.begin() + cells + 1, 0);
   for (int i = 0; i < n; ++i) {
     if (include && !include[i]) continue;
-    items_[start_[bucket_of_[i]]++] = i;
+    const int64_t cx = std::min<int64_t>(Floor((x[i] - x0_) * inv_), nx_ - 1);
+    const int64_t cy = std::min<int64_t>(Floor((y[i] - y0_) * inv_), ny_ - 1);
+    const int cell = static_cast<int>(std::max<int64_t>(cy, 0) * nx_ + std::max<int64_t>(cx, 0));
+    cell_of_[i] = cell;
+    ++start_[cell + 1];
   }
-  for (size_t b = start_.size() - 1; b > 0; --b) start_[b] = start_[b - 1];
+  for (int64_t k = 1; k <= cells; ++k) start_[k] += start_[k - 1];
+  // Stable scatter with start_[cell] as the cursor; afterwards start_[cell] is the end of
+  // that cell, so shift back by one.
+  for (int i = 0; i < n; ++i) {
+    if (include && !include[i]) continue;
+    const int k = start_[cell_of_[i]]++;
+    items_[k] = i;
+    px_[k] = x[i];
+    py_[k] = y[i];
+  }
+  for (int64_t k = cells; k > 0; --k) start_[k] = start_[k - 1];
   start_[0] = 0;
-}
-
-bool SpatialHash::MarkBucket(uint32_t b) const {
-  if (mark_[b]) return false;
-  mark_[b] = 1;
-  marked_.push_back(b);
-  return true;
-}
-
-void SpatialHash::ClearMarks() const {
-  for (uint32_t b : marked_) mark_[b] = 0;
-  marked_.clear();
 }
 
 }  // namespace counterswarm::env::perimeter

@@ -1,15 +1,16 @@
-// A uniform-grid spatial hash over 2D points for O(N) neighbourhood queries.
+// A uniform grid over 2D points for O(N) neighbourhood queries (the arena's spatial hash).
 //
-// Points are binned into square cells of side `cell`; cell coordinates are hashed into a
-// power-of-two table of buckets (at least 2× the point capacity), and a counting sort
-// stores each bucket's point indices contiguously, in increasing index order, so queries
-// are deterministic. Two cells may share a bucket; queries filter by distance, so that only
-// costs time. Build is O(N + buckets), a radius query visits the 3 × 3 (or more, when the
-// radius exceeds the cell) block of cells around the query point. No allocation after
-// Reserve().
+// Build() takes the bounding box of the points, lays a row-major grid of square cells of
+// side `cell` over it, and counting-sorts the points into cell order (within a cell by
+// increasing index), storing index and coordinates contiguously. A query of radius r then
+// visits, per grid row, ONE contiguous range of points (the cells [cx0, cx1] of that row are
+// adjacent in memory): 3 ranges at r = cell, no hashing, no duplicates, deterministic order.
+// When the points are so spread out that the grid would need more than 4 cells per point
+// of capacity, the cell side is enlarged until it fits (queries stay exact: the caller
+// filters candidates by distance; only the candidate count grows). Build is O(N + cells),
+// a query O(candidates). No allocation after Reserve().
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -19,58 +20,55 @@ class SpatialHash {
  public:
   /// Prepares for up to `capacity` points with cells of side `cell` m (> 0).
   void Reserve(int capacity, float cell);
+  /// The requested cell side, m.
   float cell() const { return cell_; }
+  /// The cell side of the last Build (>= cell()), m.
+  float built_cell() const { return 1.f / inv_; }
 
   /// Bins points (x[i], y[i]) for i in [0, n) with include[i] != 0 (include may be null).
+  /// Coordinates must be finite.
   void Build(const float* x, const float* y, const uint8_t* include, int n);
 
-  /// Calls fn(index) for every binned point whose cell lies within `radius` of (qx, qy)
-  /// (a superset of the points within `radius`; the caller filters by distance). Indices of
-  /// one bucket come in increasing order; buckets in cell order.
+  /// Calls fn(index, x, y) for every binned point in a cell that overlaps the square of
+  /// half-width `radius` around (qx, qy) (a superset of the points within `radius`; the
+  /// caller filters by distance). Each point at most once; order: rows bottom-up, then
+  /// cells left to right, then increasing index.
   template <class Fn>
   void ForEachCandidate(float qx, float qy, float radius, Fn&& fn) const {
-    const int64_t cx0 = CellOf(qx - radius), cx1 = CellOf(qx + radius);
-    const int64_t cy0 = CellOf(qy - radius), cy1 = CellOf(qy + radius);
-    // Cells that share a bucket would be visited twice; a visited-bucket check keeps each
-    // point reported once when the block is larger than 3 × 3.
-    const bool dedupe = (cx1 - cx0 + 1) * (cy1 - cy0 + 1) > 9;
-    int visited[9];
-    int num_visited = 0;
+    if (num_points_ == 0) return;
+    int64_t cx0 = Floor((qx - radius - x0_) * inv_), cx1 = Floor((qx + radius - x0_) * inv_);
+    int64_t cy0 = Floor((qy - radius - y0_) * inv_), cy1 = Floor((qy + radius - y0_) * inv_);
+    if (cx1 < 0 || cy1 < 0 || cx0 >= nx_ || cy0 >= ny_) return;
+    cx0 = cx0 < 0 ? 0 : cx0;
+    cy0 = cy0 < 0 ? 0 : cy0;
+    cx1 = cx1 >= nx_ ? nx_ - 1 : cx1;
+    cy1 = cy1 >= ny_ ? ny_ - 1 : cy1;
     for (int64_t cy = cy0; cy <= cy1; ++cy) {
-      for (int64_t cx = cx0; cx <= cx1; ++cx) {
-        const uint32_t b = Bucket(cx, cy);
-        if (dedupe) {
-          if (!MarkBucket(b)) continue;
-        } else {
-          bool seen = false;
-          for (int k = 0; k < num_visited; ++k) seen |= (visited[k] == static_cast<int>(b));
-          if (seen) continue;
-          visited[num_visited++] = static_cast<int>(b);
-        }
-        for (int k = start_[b]; k < start_[b + 1]; ++k) fn(items_[k]);
-      }
+      const int64_t row = cy * nx_;
+      const int end = start_[row + cx1 + 1];
+      for (int k = start_[row + cx0]; k < end; ++k) fn(items_[k], px_[k], py_[k]);
     }
-    if (dedupe) ClearMarks();
   }
 
  private:
-  int64_t CellOf(float v) const { return static_cast<int64_t>(std::floor(v * inv_cell_)); }
-  uint32_t Bucket(int64_t cx, int64_t cy) const {
-    uint64_t h = static_cast<uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^
-                 static_cast<uint64_t>(cy) * 0xC2B2AE3D27D4EB4Full;
-    h ^= h >> 29;
-    return static_cast<uint32_t>(h & mask_);
+  // floor() without a libm call (the default x86-64 target has no SSE4.1 roundss).
+  static int64_t Floor(float s) {
+    if (!(s > -1e15f)) return -(int64_t{1} << 50);  // also catches NaN
+    if (!(s < 1e15f)) return int64_t{1} << 50;
+    const int64_t i = static_cast<int64_t>(s);
+    return i - (s < static_cast<float>(i));
   }
-  bool MarkBucket(uint32_t b) const;
-  void ClearMarks() const;
 
-  float cell_ = 1.f, inv_cell_ = 1.f;
-  uint32_t mask_ = 0;
-  std::vector<int> start_;    // (buckets + 1) prefix sums
-  std::vector<int> items_;    // point indices grouped by bucket
-  std::vector<uint32_t> bucket_of_;  // per point
-  mutable std::vector<uint8_t> mark_;
-  mutable std::vector<uint32_t> marked_;
+  float cell_ = 1.f;
+  float inv_ = 1.f;          // 1 / built cell side
+  float x0_ = 0.f, y0_ = 0.f;  // grid origin (bounding-box minimum), m
+  int64_t nx_ = 0, ny_ = 0;
+  int64_t max_cells_ = 0;
+  int num_points_ = 0;
+  std::vector<int> start_;           // (cells + 1) prefix sums in row-major cell order
+  std::vector<int> items_;           // point indices in cell order
+  std::vector<float> px_, py_;       // coordinates in cell order
+  std::vector<int> cell_of_;         // per input point: its cell
 };
 
 }  // namespace counterswarm::env::perimeter
