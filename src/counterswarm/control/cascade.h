@@ -78,8 +78,11 @@ struct Command {
   YawMode yaw_mode = YawMode::kHoldCurrent;  // kVelocity / kPosition heading control
   double yaw_rate_radps = 0;  // YawMode::kRate, rad/s
 
+  /// Per-rotor motor signals in [0, 1] (rotor order of quadrotor.h).
   static Command Motors(double u0, double u1, double u2, double u3);
+  /// Attitude (rad; roll/pitch capped at attitude.max_tilt_rad) + collective throttle [0, 1].
   static Command Attitude(double roll_rad, double pitch_rad, double yaw_rad, double throttle);
+  /// Body rates (rad/s, FLU; capped at rate.max_rate_radps) + collective throttle [0, 1].
   static Command Rates(double roll_rate, double pitch_rate, double yaw_rate, double throttle);
   /// World velocity with the heading held at yaw_rad ("headless").
   static Command VelocityHeadless(const Eigen::Vector3d& v_W, double yaw_rad);
@@ -89,10 +92,15 @@ struct Command {
   static Command Velocity(const Eigen::Vector3d& v_W);
   /// Move to p_W at most speed_mps fast, holding the heading of the command start.
   static Command MoveTo(const Eigen::Vector3d& p_W, double speed_mps);
+  /// Go to world altitude z_m (m), holding the xy of the command start.
   static Command Altitude(double z_m);
+  /// Turn to heading yaw_rad (rad, ENU: 0 = east, + = CCW), holding the start position.
   static Command RotateToYaw(double yaw_rad);
+  /// Hold the position and heading of the command start.
   static Command Hover();
+  /// Climb CascadeParams::takeoff_height_m above the start position.
   static Command Takeoff();
+  /// Descend at CascadeParams::land_speed_mps until landed, then motors off.
   static Command Land();
 };
 
