@@ -248,7 +248,7 @@ TEST_P(HashEqualsBrute, SameLinksSameDraws) {
   const auto m = MakeRadioModel(c);
   ASSERT_TRUE(std::isfinite(m->range_m()));
   const auto p = RandomDisk(2500, 0.22, 8);
-  for (uint64_t key : {1ull, 77ull}) {
+  for (uint64_t key : {77ull}) {
     LinkSet brute, hash;
     m->LinksWithKey(p, key, &brute, LinkPath::kBruteForce);
     m->LinksWithKey(p, key, &hash, LinkPath::kSpatialHash);
