@@ -48,9 +48,13 @@ TEST(PerimeterConfig, SpawnRadiusKeepsDensityConstant) {
 TEST(PerimeterConfig, SpawnDistanceGrowsForHugeSwarms) {
   PerimeterConfig c;
   c.num_attackers = 1000;
-  const double need = c.region_radius_m + c.spawn_clearance_m + c.SpawnRadius(1000);
-  EXPECT_GT(need, 20.0);
-  EXPECT_DOUBLE_EQ(c.EffectiveSpawnDistance(), need);
+  c.region_radius_m = 5.0;  // > r_D = 3.16 at 10 defenders: the region edge binds
+  EXPECT_DOUBLE_EQ(c.EffectiveSpawnDistance(),
+                   c.region_radius_m + c.spawn_clearance_m + c.SpawnRadius(1000));
+  c.num_defenders = 1000;  // now the defenders' disc (31.6 m) is
+  EXPECT_DOUBLE_EQ(c.EffectiveSpawnDistance(), 2 * c.SpawnRadius(1000) + c.spawn_clearance_m);
+  c.num_defenders = c.num_attackers = 28;  // still the thesis 20 m
+  EXPECT_DOUBLE_EQ(c.EffectiveSpawnDistance(), 20.0);
 }
 
 TEST(PerimeterConfig, BadInputIsAClearError) {

@@ -91,8 +91,8 @@ double PerimeterConfig::SpawnRadius(int n) const {
 }
 
 double PerimeterConfig::EffectiveSpawnDistance() const {
-  return std::max(spawn_distance_m,
-                  region_radius_m + spawn_clearance_m + SpawnRadius(num_attackers));
+  return std::max(spawn_distance_m, SpawnRadius(num_attackers) + spawn_clearance_m +
+                                        std::max(region_radius_m, SpawnRadius(num_defenders)));
 }
 
 }  // namespace counterswarm::env::perimeter

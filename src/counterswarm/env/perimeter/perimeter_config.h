@@ -119,13 +119,15 @@ struct PerimeterConfig {
   // A defender within this distance of a live attacker eliminates it, m. (calibrated)
   double interdiction_radius_m = 0.5;
   // Distance between the defenders' spawn centre (the origin) and the attackers' spawn
-  // centre, m (thesis: 20 m). Grown automatically for huge swarms so the spawn discs stay
-  // apart (EffectiveSpawnDistance).
+  // centre, m (thesis: 20 m). Grown automatically for big swarms so the two spawn discs,
+  // and the attackers' disc and the region, stay spawn_clearance_m apart
+  // (EffectiveSpawnDistance; unchanged up to 28 v 28 with the defaults).
   double spawn_distance_m = 20.0;
   // Spawn-disc radius = this · sqrt(N) for a side of N agents, m: constant density
   // N / (π r²) = 1 / (π c²) for every N (≈ 0.32 agents/m² at c = 1; r = 3.16 m at N = 10).
   double spawn_radius_per_sqrt_agent_m = 1.0;
-  // Minimum gap between the attackers' spawn disc and the region edge, m.
+  // Minimum gap between the attackers' spawn disc and both the defenders' spawn disc and
+  // the region edge, m.
   double spawn_clearance_m = 4.0;
   // Episodes are cut (truncated, not terminated) after this many ticks.
   int max_ticks = 300;
@@ -156,7 +158,7 @@ struct PerimeterConfig {
   /// Spawn-disc radius of a side of `n` agents, m.
   double SpawnRadius(int n) const;
   /// Distance of the attackers' spawn centre from the origin actually used, m:
-  /// max(spawn_distance_m, region_radius_m + spawn_clearance_m + SpawnRadius(num_attackers)).
+  /// max(spawn_distance_m, r_A + clearance + max(region_radius_m, r_D)), r_X = SpawnRadius.
   double EffectiveSpawnDistance() const;
   /// Maximum displacement per tick, m (max_speed_mps · dt_s).
   double StepLength() const { return max_speed_mps * dt_s; }
