@@ -50,6 +50,27 @@ TEST(FlySession, DefaultMissionCompletesWithoutCrashesAndWritesALoadableReplay) 
   EXPECT_NEAR(last[1], -1.5, 0.6);
 }
 
+TEST(FlySession, ResolvedConfigReproducesTheFlight) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg;
+  cfg.world.seed = 5;
+  cfg.world.map.seed = 5;
+  MakeDroneRow(&cfg.world, 3, cfg.fly.spacing_m);
+  cfg.world.threads = 2;
+  const FlyResult a = RunFly(cfg, dir.path() / "a");
+  // What config.toml of the run holds, loaded again (and on one thread).
+  FlyConfig again = config::FromString<FlyConfig>(config::ToTomlString(cfg));
+  again.world.threads = 1;
+  const FlyResult b = RunFly(again, dir.path() / "b");
+  const io::Replay ra = io::LoadReplay(a.replay_path);
+  const io::Replay rb = io::LoadReplay(b.replay_path);
+  EXPECT_EQ(ra.frames, rb.frames);
+  EXPECT_EQ(ra.t, rb.t);
+  EXPECT_EQ(ra.scene, rb.scene);
+  ASSERT_EQ(a.drones.size(), 3u);
+  EXPECT_EQ(a.drones[2].distance_m, b.drones[2].distance_m);
+}
+
 TEST(FlySession, CameraSnapshotsAreWritten) {
   counterswarm::testing::TempDir dir;
   FlyConfig cfg = config::FromString<FlyConfig>(R"(
