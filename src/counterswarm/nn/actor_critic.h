@@ -1,0 +1,87 @@
+// Actor-critic network for parameter-sharing PPO on set observations.
+//
+//   actor:  Embedding_π(obs) → Linear → μ (B × A);  σ = exp(log_std), log_std a learned
+//           state-independent vector (B-independent, A entries). The policy is an
+//           unsquashed diagonal Gaussian N(μ, σ²); the environment bounds the action itself
+//           (displacement = max_speed·dt·a / max(1, |a|)), so log-probabilities stay exact and
+//           no tanh Jacobian is needed. Deterministic execution uses μ.
+//   critic: Embedding_V(obs) [⊕ global features] → Linear → V (B).
+//
+// `share_embedding` = false (default) gives the critic its own embedding: the value targets
+// (returns of ±100-scale team events) and the policy gradient then do not fight over one
+// trunk, at the cost of a second embedding forward. `true` shares one embedding (cheaper).
+// `critic_extra_dim` > 0 appends centralized (MAPPO-style) inputs to the critic only; the
+// actor never sees them, so execution stays decentralized.
+//
+// Orthogonal init everywhere; the policy output layer has gain 0.01 (initial μ ≈ 0, so the
+// first policy is near the maximum-entropy one) and the value layer gain 1.
+#pragma once
+
+#include <string>
+
+#include <torch/torch.h>
+
+#include "counterswarm/nn/embedding.h"
+
+namespace counterswarm::nn {
+
+/// [model] section of a train config: the embedding plus the heads.
+struct ModelConfig {
+  EmbeddingConfig embedding;
+  // Separate critic embedding (false: shared trunk, see header).
+  bool share_embedding = false;
+  // Initial log σ of the Gaussian policy. −0.5 → σ ≈ 0.6 of the unit action: enough
+  // exploration while most samples stay inside the |a| ≤ 1 disc the env does not clip.
+  double init_log_std = -0.5;
+
+  template <class V>
+  void Visit(V& v) {
+    embedding.Visit(v);
+    v("share_embedding", share_embedding);
+    v("init_log_std", init_log_std);
+  }
+  void Validate() const;
+};
+
+/// Policy and value network (see header).
+class ActorCriticImpl : public torch::nn::Module {
+ public:
+  ActorCriticImpl(const ModelConfig& config, const SetDims& dims, int action_dim,
+                  int critic_extra_dim);
+
+  /// Gaussian mean (B × A) from the actor embedding.
+  torch::Tensor Mean(const SetBatch& obs);
+  /// State value (B) from the critic embedding and `critic_extra` (B × extra, or undefined
+  /// when critic_extra_dim = 0).
+  torch::Tensor Value(const SetBatch& obs, const torch::Tensor& critic_extra);
+  /// Both at once (shares the embedding forward when share_embedding).
+  std::pair<torch::Tensor, torch::Tensor> MeanAndValue(const SetBatch& obs,
+                                                       const torch::Tensor& critic_extra);
+  /// log σ (A).
+  const torch::Tensor& log_std() const { return log_std_; }
+
+  /// Σ_a log N(action | mean, σ²) per row (B).
+  torch::Tensor LogProb(const torch::Tensor& mean, const torch::Tensor& action) const;
+  /// Entropy of the diagonal Gaussian (scalar; state independent).
+  torch::Tensor Entropy() const;
+
+  const ModelConfig& config() const { return config_; }
+  const SetDims& dims() const { return dims_; }
+  int action_dim() const { return action_dim_; }
+  int critic_extra_dim() const { return critic_extra_dim_; }
+  /// Kind of the actor's embedding ("concat", "mean", "attention").
+  std::string embedding_kind() const { return actor_embedding_->kind(); }
+
+ private:
+  torch::Tensor ValueFrom(const torch::Tensor& features, const torch::Tensor& critic_extra);
+
+  ModelConfig config_;
+  SetDims dims_;
+  int action_dim_, critic_extra_dim_;
+  Embedding actor_embedding_, critic_embedding_;  // the same object when shared
+  torch::nn::Linear mu_head_{nullptr}, value_head_{nullptr};
+  torch::Tensor log_std_;
+};
+TORCH_MODULE(ActorCritic);
+
+}  // namespace counterswarm::nn

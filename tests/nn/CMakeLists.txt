@@ -1,0 +1,1 @@
+cs_test(NAME nn_embedding SOURCES embedding_test.cc DEPS cs_nn)
