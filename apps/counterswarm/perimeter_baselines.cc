@@ -15,8 +15,8 @@ namespace {
 
 struct BaselinesOptions {
   ConfigOptions config;
-  int defenders = 0;  // 0 = from config
-  int attackers = 0;
+  int defenders = -1;  // -1 = from the config (any other value is validated by the config)
+  int attackers = -1;
   int episodes = 1000;
   uint64_t seed = 1;
   std::string strategy;
@@ -27,8 +27,8 @@ struct BaselinesOptions {
 void RunBaselines(const BaselinesOptions& o) {
   using namespace counterswarm::env::perimeter;
   std::vector<std::string> overrides = o.config.overrides;
-  if (o.defenders != 0) overrides.push_back("num_defenders=" + std::to_string(o.defenders));
-  if (o.attackers != 0) overrides.push_back("num_attackers=" + std::to_string(o.attackers));
+  if (o.defenders != -1) overrides.push_back("num_defenders=" + std::to_string(o.defenders));
+  if (o.attackers != -1) overrides.push_back("num_attackers=" + std::to_string(o.attackers));
   if (!o.strategy.empty()) overrides.push_back("attackers.strategy=\"" + o.strategy + "\"");
   const PerimeterConfig cfg = o.config.config_file.empty()
                                   ? config::FromOverrides<PerimeterConfig>(overrides)

@@ -523,5 +523,113 @@ TEST(PerimeterArena, ResetIsDeterministicAndHashChanges) {
   EXPECT_EQ(a.StateHash(), b.StateHash());
 }
 
+// --- radio teammates (observation.radio_mates + [radio]) ---
+
+TEST(PerimeterRadio, FullRadioEqualsIdealKnowledge) {
+  PerimeterConfig ideal = Small(6, 4);
+  PerimeterConfig radio = ideal;
+  radio.observation.radio_mates = true;  // radio.model = "full", no latency
+  PerimeterArena a(ideal), b(radio);
+  Rng ra(3), rb(3);
+  a.Reset(ra);
+  b.Reset(rb);
+  std::vector<float> act(12);
+  Rng pol(1);
+  for (int t = 0; t < 20 && !a.done(); ++t) {
+    Obs oa(a.spec()), ob(b.spec());
+    a.WriteObservation(oa.view());
+    b.WriteObservation(ob.view());
+    EXPECT_EQ(oa.mates, ob.mates);
+    EXPECT_EQ(oa.mate_mask, ob.mate_mask);
+    EXPECT_EQ(oa.foes, ob.foes);
+    for (auto& x : act) x = static_cast<float>(pol.Uniform(-1, 1));
+    a.Step(act.data());
+    b.Step(act.data());
+  }
+  EXPECT_EQ(a.defender_x()[0], b.defender_x()[0]);  // spawns unchanged by the radio
+  EXPECT_GT(b.episode_messages(), 0);
+}
+
+TEST(PerimeterRadio, DiskRadioHearsOnlyWithinRange) {
+  PerimeterConfig c = Small(5, 2);
+  c.observation.radio_mates = true;
+  c.radio.model = "disk";
+  c.radio.range_m = 3.0;
+  PerimeterArena a(c);
+  Rng rng(1);
+  a.Reset(rng);
+  const float px[5] = {0, 2, 4, 10, 12.5f};
+  for (int i = 0; i < 5; ++i) a.SetDefender(i, px[i], 0.f);
+  std::vector<float> zeros(10, 0.f);
+  a.Step(zeros.data());  // the round after the set-up
+  Obs o(a.spec());
+  a.WriteObservation(o.view());
+  for (int i = 0; i < 5; ++i) {
+    int s = 0;
+    for (int j = 0; j < 5; ++j) {
+      if (j == i) continue;
+      const bool in_range = std::abs(px[i] - px[j]) <= 3.0f;
+      EXPECT_EQ(o.mate_mask[i * 4 + s], in_range ? 1.f : 0.f) << i << "<-" << j;
+      EXPECT_EQ(a.Heard(i, j), in_range);
+      if (in_range) EXPECT_FLOAT_EQ(o.mates[(i * 4 + s) * 2], (px[j] - px[i]) / 20.f);
+      ++s;
+    }
+  }
+}
+
+TEST(PerimeterRadio, LatencyDeliversOldPositions) {
+  PerimeterConfig c = Small(2, 1);
+  c.observation.radio_mates = true;
+  c.radio.latency_rounds = 1;
+  PerimeterArena a(c);
+  Rng rng(1);
+  a.Reset(rng);
+  Obs o(a.spec());
+  a.WriteObservation(o.view());
+  EXPECT_EQ(o.mate_mask, (std::vector<float>{0, 0}));  // nothing arrives in round 0
+  const float x1 = a.defender_x()[1], y1 = a.defender_y()[1];
+  std::vector<float> act = {0, 0, 1, 0};  // defender 1 moves +x by 0.1 m
+  a.Step(act.data());
+  a.WriteObservation(o.view());
+  EXPECT_EQ(o.mate_mask[0], 1.f);
+  // Defender 0 sees defender 1 where it was one tick ago.
+  EXPECT_NEAR(o.mates[0], (x1 - a.defender_x()[0]) / 20.f, 1e-6);
+  EXPECT_NEAR(o.mates[1], (y1 - a.defender_y()[0]) / 20.f, 1e-6);
+  EXPECT_GT(a.defender_x()[1], x1 + 0.09f);
+}
+
+TEST(PerimeterRadio, MemoryKeepsTheLastPositionWithItsAge) {
+  PerimeterConfig c = Small(2, 1);
+  c.observation.radio_mates = true;
+  c.observation.mate_memory = true;
+  c.observation.age_scale_s = 1.0;
+  c.radio.model = "disk";
+  c.radio.range_m = 1.0;
+  PerimeterArena a(c);
+  EXPECT_EQ(a.spec().mate_dim, 3);
+  Rng rng(1);
+  a.Reset(rng);
+  a.SetDefender(0, 0.f, 0.f);
+  a.SetDefender(1, 0.45f, 0.f);
+  std::vector<float> act = {0, 0, 1, 0};  // defender 1 flies away along +x
+  a.Step(act.data());                     // heard at x = 0.55; last heard at 0.95 (tick 5)
+  Obs o(a.spec());
+  for (int t = 0; t < 10; ++t) a.Step(act.data());  // tick 11, at 1.55: out of range
+  a.WriteObservation(o.view());
+  EXPECT_EQ(o.mate_mask[0], 1.f);               // still remembered
+  EXPECT_NEAR(o.mates[0], 0.95f / 20.f, 1e-5);  // where it was last heard
+  EXPECT_NEAR(o.mates[2], 0.6f, 1e-5);          // 6 ticks old = 0.6 s
+  EXPECT_FALSE(a.Heard(0, 1));
+}
+
+TEST(PerimeterRadio, BadRadioConfigIsAnError) {
+  PerimeterConfig c = Small(2, 1);
+  c.observation.mate_memory = true;  // without radio_mates
+  EXPECT_THROW(PerimeterArena{c}, Error);
+  c.observation.radio_mates = true;
+  c.radio.model = "telepathy";
+  EXPECT_THROW(PerimeterArena{c}, Error);
+}
+
 }  // namespace
 }  // namespace counterswarm::env::perimeter

@@ -28,7 +28,7 @@ PerimeterSpec MakeSpec(const PerimeterConfig& config) {
   s.num_defenders = config.num_defenders;
   s.num_attackers = config.num_attackers;
   s.self_dim = 2;
-  s.mate_dim = 2;
+  s.mate_dim = config.observation.mate_memory ? 3 : 2;
   s.foe_dim = 3;
   s.action_dim = 2;
   s.max_mates = config.num_defenders - 1;
@@ -67,6 +67,106 @@ PerimeterArena::PerimeterArena(const PerimeterConfig& config)
     sense_att_.Reserve(A, static_cast<float>(obs.sensing_radius_m));
   }
   near_key_.assign(std::max(D, A), 0);
+  if (obs.radio_mates) {
+    radio_ = std::make_unique<comms::RadioChannel>(config_.radio);
+    const size_t L1 = static_cast<size_t>(config_.radio.latency_rounds) + 1;
+    radio_pos_.assign(D, comms::Vec2::Zero());
+    hist_x_.assign(L1 * D, 0.f);
+    hist_y_.assign(L1 * D, 0.f);
+    heard_.assign(static_cast<size_t>(D) * D, 0);
+    known_x_.assign(static_cast<size_t>(D) * D, 0.f);
+    known_y_.assign(static_cast<size_t>(D) * D, 0.f);
+    known_tick_.assign(static_cast<size_t>(D) * D, -1);
+  }
+}
+
+void PerimeterArena::RadioRound() {
+  // One radio round per tick: every defender broadcasts its position; the channel decides
+  // who hears whom (delivering, with latency L, what was sent L ticks ago).
+  const int D = spec_.num_defenders;
+  const int L = config_.radio.latency_rounds;
+  const size_t slot = static_cast<size_t>(tick_ % (L + 1)) * D;
+  for (int i = 0; i < D; ++i) {
+    hist_x_[slot + i] = def_x_[i];
+    hist_y_[slot + i] = def_y_[i];
+    radio_pos_[i] = comms::Vec2(def_x_[i], def_y_[i]);
+  }
+  const comms::LinkSet& links = radio_->Step(radio_pos_, radio_rng_);
+  std::fill(heard_.begin(), heard_.end(), 0);
+  const int sent = tick_ - L;
+  if (sent < 0) return;  // nothing delivered during the first L rounds
+  const size_t sent_slot = static_cast<size_t>(sent % (L + 1)) * D;
+  for (int j = 0; j < D; ++j) {
+    for (const int32_t i : links.senders(j)) {
+      if (i == j) continue;
+      const size_t k = static_cast<size_t>(j) * D + i;
+      heard_[k] = 1;
+      known_x_[k] = hist_x_[sent_slot + i];
+      known_y_[k] = hist_y_[sent_slot + i];
+      known_tick_[k] = sent;
+      ++episode_messages_;
+    }
+  }
+}
+
+void PerimeterArena::WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row) {
+  // Teammates as known over the radio: heard this round (or, with memory, ever), at the
+  // position their message carried. Brute force over D (the radio itself is O(D²) state).
+  const int D = spec_.num_defenders, M = spec_.max_mates, md = spec_.mate_dim;
+  const auto& oc = config_.observation;
+  const float inv = static_cast<float>(1.0 / oc.scale_m);
+  const float inv_age = static_cast<float>(1.0 / oc.age_scale_s);
+  const float dt = static_cast<float>(config_.dt_s);
+  const bool memory = oc.mate_memory;
+  const float sx = def_x_[i], sy = def_y_[i];
+  const float ox = oc.absolute ? 0.f : sx, oy = oc.absolute ? 0.f : sy;
+  const float rs = static_cast<float>(oc.sensing_radius_m);
+  const float rs2 = rs > 0.f ? rs * rs : INFINITY;
+  const size_t base = static_cast<size_t>(i) * D;
+  float* mates = out.mates + static_cast<int64_t>(i) * M * md;
+  float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
+  auto known = [&](int j) {
+    return j != i && (memory ? known_tick_[base + j] >= 0 : heard_[base + j] != 0) &&
+           (!row || row[j]);
+  };
+  auto write = [&](int s, int j) {
+    mates[md * s] = (known_x_[base + j] - ox) * inv;
+    mates[md * s + 1] = (known_y_[base + j] - oy) * inv;
+    if (memory) mates[md * s + 2] = static_cast<float>(tick_ - known_tick_[base + j]) * dt * inv_age;
+    mmask[s] = 1.f;
+  };
+  auto pad = [&](int s) {
+    for (int d = 0; d < md; ++d) mates[md * s + d] = 0.f;
+    mmask[s] = 0.f;
+  };
+  if (!limited_sensing_) {
+    int s = 0;
+    for (int j = 0; j < D; ++j) {
+      if (j == i) continue;
+      if (known(j)) {
+        write(s, j);
+      } else {
+        pad(s);
+      }
+      ++s;
+    }
+    return;
+  }
+  uint64_t* keys = near_key_.data();
+  int count = 0;
+  for (int j = 0; j < D; ++j) {
+    if (!known(j)) continue;
+    const float dx = known_x_[base + j] - sx, dy = known_y_[base + j] - sy;
+    const float d2 = dx * dx + dy * dy;
+    if (d2 <= rs2) keys[count++] = NearKey(d2, j);
+  }
+  if (count > M) {
+    std::nth_element(keys, keys + M, keys + count);
+    count = M;
+  }
+  std::sort(keys, keys + count);
+  for (int s = 0; s < count; ++s) write(s, static_cast<int>(keys[s] & 0xffffffffu));
+  for (int s = count; s < M; ++s) pad(s);
 }
 
 void PerimeterArena::Reset(Rng& rng) {
@@ -110,6 +210,15 @@ void PerimeterArena::Reset(Rng& rng) {
   episode_team_reward_ = 0.0;
   episode_interdictions_ = 0;
   UpdateAttackerVelocities();
+  if (radio_) {
+    // The radio's randomness comes from the reset stream only when a radio is used, so the
+    // thesis set-up draws exactly the same spawns with or without this feature compiled in.
+    radio_rng_.Seed(rng.NextU64());
+    radio_->Reset();
+    std::fill(known_tick_.begin(), known_tick_.end(), -1);
+    episode_messages_ = 0;
+    RadioRound();
+  }
 }
 
 void PerimeterArena::SetDefender(int i, float x, float y) {
@@ -332,6 +441,7 @@ StepResult PerimeterArena::Step(const float* actions) {
   episode_interdictions_ += result.interdictions;
   done_ = result.terminated || result.truncated;
   last_ = result;
+  if (radio_) RadioRound();
   return result;
 }
 
@@ -341,6 +451,12 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
   const bool absolute = config_.observation.absolute;
   const int M = spec_.max_mates, F = spec_.max_foes;
   const uint8_t* heard = links ? links->heard : nullptr;
+  if (radio_) {
+    // Teammates as known over the radio; the branches below then write only the attackers.
+    for (int i = 0; i < D; ++i)
+      WriteRadioMates(i, out, heard ? heard + static_cast<int64_t>(i) * D : nullptr);
+  }
+  const bool write_mates = !radio_;
   if (!limited_sensing_) {
     // Index-order layout, branch-light: dead/unheard entries are multiplied by zero.
     for (int i = 0; i < D; ++i) {
@@ -353,7 +469,7 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
       float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
       const uint8_t* row = heard ? heard + static_cast<int64_t>(i) * D : nullptr;
       int s = 0;
-      for (int j = 0; j < D; ++j) {
+      for (int j = 0; j < D && write_mates; ++j) {
         if (j == i) continue;
         const float m = row ? (row[j] ? 1.f : 0.f) : 1.f;
         mates[2 * s] = m * (def_x_[j] - ox) * inv;
@@ -378,7 +494,7 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
   const bool radius = rs > 0.f;
   const float rs2 = radius ? rs * rs : INFINITY;
   if (radius) {
-    sense_def_.Build(def_x_.data(), def_y_.data(), nullptr, D);
+    if (write_mates) sense_def_.Build(def_x_.data(), def_y_.data(), nullptr, D);
     sense_att_.Build(att_x_.data(), att_y_.data(), att_alive_.data(), A);
   }
   uint64_t* keys = near_key_.data();
@@ -419,23 +535,25 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
       const float d2 = dx * dx + dy * dy;
       if (d2 <= rs2) keys[count++] = NearKey(d2, j);
     };
-    if (radius) {
-      sense_def_.ForEachCandidate(sx, sy, rs, add_mate);
-    } else {
-      for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
-    }
-    count = select(count, M);
-    float* mates = out.mates + static_cast<int64_t>(i) * M * 2;
-    float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
-    for (int s = 0; s < count; ++s) {
-      const int j = static_cast<int>(keys[s] & 0xffffffffu);
-      mates[2 * s] = (def_x_[j] - ox) * inv;
-      mates[2 * s + 1] = (def_y_[j] - oy) * inv;
-      mmask[s] = 1.f;
-    }
-    for (int s = count; s < M; ++s) {
-      mates[2 * s] = mates[2 * s + 1] = 0.f;
-      mmask[s] = 0.f;
+    if (write_mates) {
+      if (radius) {
+        sense_def_.ForEachCandidate(sx, sy, rs, add_mate);
+      } else {
+        for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
+      }
+      count = select(count, M);
+      float* mates = out.mates + static_cast<int64_t>(i) * M * 2;
+      float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
+      for (int s = 0; s < count; ++s) {
+        const int j = static_cast<int>(keys[s] & 0xffffffffu);
+        mates[2 * s] = (def_x_[j] - ox) * inv;
+        mates[2 * s + 1] = (def_y_[j] - oy) * inv;
+        mmask[s] = 1.f;
+      }
+      for (int s = count; s < M; ++s) {
+        mates[2 * s] = mates[2 * s + 1] = 0.f;
+        mmask[s] = 0.f;
+      }
     }
     // Attackers (live only).
     count = 0;

@@ -31,13 +31,22 @@
 //         sensing limits slot j is attacker j; a dead attacker's slot is (0, 0, 0), mask 0.
 //         With a sensing radius / max_foes only live attackers are listed, nearest first.
 //   Concatenated at 10 v 10: 2 + 9·2 + 10·3 = 50 numbers.
+//   Radio (observation.radio_mates): M holds only teammates heard this round (one radio
+//   round per tick, comms::RadioChannel, seeded from the reset Rng), at the position their
+//   message carried (latency L → the sender's position L ticks ago); same slot rules as
+//   above, with distances measured to those positions. observation.mate_memory: M holds the
+//   last received position of every teammate heard so far this episode, mate_dim = 3
+//   (x, y, age_s / age_scale_s).
 // Action of defender i: float32 × 2, desired displacement in units of max_speed·dt.
 // Defenders never die; every defender acts every tick.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
+
+#include "counterswarm/comms/radio_model.h"
 
 #include "counterswarm/common/rng.h"
 #include "counterswarm/env/perimeter/perimeter_config.h"
@@ -73,9 +82,10 @@ struct PerimeterObsView {
   float* foe_mask = nullptr;   // (D × max_foes)
 };
 
-/// Optional per-round teammate links (the plug-in point for radio models, issue 4): when
+/// Optional per-round teammate links (the plug-in point for external radio models): when
 /// given, defender i's teammate set M holds only teammates j with heard[i·D + j] != 0 (its
-/// message from j arrived this round). Sensing limits still apply on top.
+/// message from j arrived this round). Sensing limits still apply on top. The arena's own
+/// radio (observation.radio_mates + [radio]) is applied first; both filters combine.
 struct TeammateLinks {
   const uint8_t* heard = nullptr;  // (D × D) row = receiver, column = sender; diagonal ignored
 };
@@ -150,6 +160,13 @@ class PerimeterArena {
   int64_t sanitized_actions() const { return sanitized_actions_; }
   /// Hash of the full state (bit patterns of positions, alive flags, tick).
   uint64_t StateHash() const;
+  /// With observation.radio_mates: whether defender `receiver` got `sender`'s message this
+  /// round (false without a radio).
+  bool Heard(int receiver, int sender) const {
+    return radio_ && heard_[static_cast<size_t>(receiver) * spec_.num_defenders + sender] != 0;
+  }
+  /// Messages delivered between defenders over the episode so far (radio only).
+  int64_t episode_messages() const { return episode_messages_; }
 
   // --- scripted set-up for tests and tools (keeps the episode running) ---
   void SetDefender(int i, float x, float y);
@@ -159,6 +176,8 @@ class PerimeterArena {
   void MoveAttackers();
   void UpdateAttackerVelocities();
   void ResolveInterdictions(StepResult* result);
+  void RadioRound();
+  void WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row);
 
   PerimeterConfig config_;
   PerimeterSpec spec_;
@@ -192,6 +211,15 @@ class PerimeterArena {
   SpatialHash def_grid_;   // defenders, cell = interaction radius (interdiction / swerve)
   SpatialHash sense_def_;  // defenders, cell = sensing radius
   SpatialHash sense_att_;  // live attackers, cell = sensing radius
+  // radio (observation.radio_mates)
+  std::unique_ptr<comms::RadioChannel> radio_;
+  Rng radio_rng_;
+  std::vector<comms::Vec2> radio_pos_;        // (D) positions handed to the radio
+  std::vector<float> hist_x_, hist_y_;        // ((L + 1) × D) positions of the last ticks
+  std::vector<uint8_t> heard_;                // (D × D) receiver-major, this round
+  std::vector<float> known_x_, known_y_;      // (D × D) last received position, m
+  std::vector<int> known_tick_;               // (D × D) tick it was sent (−1 = never)
+  int64_t episode_messages_ = 0;
   std::vector<uint64_t> near_key_;  // (max(D, A)) sort keys: distance² bits << 32 | index
 };
 

@@ -41,6 +41,10 @@ void PerimeterObservationConfig::Validate() const {
   ThrowUnless(max_mates >= 0, "observation.max_mates must be >= 0 (0 = all), got {}",
               max_mates);
   ThrowUnless(max_foes >= 0, "observation.max_foes must be >= 0 (0 = all), got {}", max_foes);
+  ThrowUnless(!mate_memory || radio_mates,
+              "observation.mate_memory needs observation.radio_mates = true");
+  ThrowUnless(Finite(age_scale_s) && age_scale_s > 0,
+              "observation.age_scale_s must be > 0 s, got {}", age_scale_s);
 }
 
 void PerimeterAttackerConfig::Validate() const {
@@ -84,6 +88,7 @@ void PerimeterConfig::Validate() const {
   rewards.Validate();
   observation.Validate();
   attackers.Validate();
+  radio.Validate();
 }
 
 double PerimeterConfig::SpawnRadius(int n) const {

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "counterswarm/comms/radio_config.h"
 #include "counterswarm/common/check.h"
 
 namespace counterswarm::env::perimeter {
@@ -63,6 +64,16 @@ struct PerimeterObservationConfig {
   // a sensing radius, the slots hold the nearest first; without either, slot j is agent j.
   int max_mates = 0;
   int max_foes = 0;
+  // Teammate set M over the radio ([radio] section, comms::RadioConfig): defender i's M
+  // holds only the teammates whose message it received this round, at the position the
+  // message carried (with latency L: the sender's position L ticks ago). false = the
+  // thesis's ideal, instantaneous knowledge of every teammate.
+  bool radio_mates = false;
+  // With radio_mates: M keeps the LAST received position of every teammate heard so far
+  // this episode, plus its age (mate_dim becomes 3: x, y, age_s / age_scale_s).
+  bool mate_memory = false;
+  // Age scale of mate_memory's age feature, s.
+  double age_scale_s = 10.0;
 
   template <class V>
   void Visit(V& v) {
@@ -71,6 +82,9 @@ struct PerimeterObservationConfig {
     v("sensing_radius_m", sensing_radius_m);
     v("max_mates", max_mates);
     v("max_foes", max_foes);
+    v("radio_mates", radio_mates);
+    v("mate_memory", mate_memory);
+    v("age_scale_s", age_scale_s);
   }
   void Validate() const;
 };
@@ -135,6 +149,9 @@ struct PerimeterConfig {
   PerimeterRewards rewards;
   PerimeterObservationConfig observation;
   PerimeterAttackerConfig attackers;
+  // Radio between defenders (used when observation.radio_mates is true; issue 4). One
+  // round per tick; docs/comms.md documents the models and keys.
+  comms::RadioConfig radio;
 
   template <class V>
   void Visit(V& v) {
@@ -151,6 +168,7 @@ struct PerimeterConfig {
     v.Section("rewards", rewards);
     v.Section("observation", observation);
     v.Section("attackers", attackers);
+    v.Section("radio", radio);
   }
   /// Throws Error naming the key, the value and what was expected.
   void Validate() const;
