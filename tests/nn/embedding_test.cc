@@ -260,3 +260,25 @@ TEST(SmallBmm, MatchesTorchBmmInValueAndGradient) {
 
 }  // namespace
 }  // namespace counterswarm::nn
+
+namespace counterswarm::nn {
+namespace {
+
+TEST(ActorCritic, BoundMeanKeepsTheMeanInsideTheUnitBox) {
+  ModelConfig mc;
+  mc.embedding = Config("mean");
+  mc.bound_mean = true;
+  ActorCritic ac(mc, Dims(2, 3), 2, 0);
+  {
+    torch::NoGradGuard g;
+    for (auto& p : ac->named_parameters()) {
+      if (p.key().find("mu_head") != std::string::npos) p.value().fill_(10.0);  // huge raw μ
+    }
+  }
+  auto mu = ac->Mean(RandomBatch(4, 2, 3, 1));
+  EXPECT_LE(mu.abs().max().item<float>(), 1.0f);
+  EXPECT_GT(mu.abs().max().item<float>(), 0.9f);
+}
+
+}  // namespace
+}  // namespace counterswarm::nn

@@ -40,8 +40,13 @@ ActorCriticImpl::ActorCriticImpl(const ModelConfig& config, const SetDims& dims,
   log_std_ = register_parameter("log_std", torch::full({action_dim}, config.init_log_std));
 }
 
+torch::Tensor ActorCriticImpl::MuFrom(const torch::Tensor& features) {
+  auto mu = mu_head_->forward(features);
+  return config_.bound_mean ? torch::tanh(mu) : mu;
+}
+
 torch::Tensor ActorCriticImpl::Mean(const SetBatch& obs) {
-  return mu_head_->forward(actor_embedding_->forward(obs));
+  return MuFrom(actor_embedding_->forward(obs));
 }
 
 torch::Tensor ActorCriticImpl::ValueFrom(const torch::Tensor& features,
@@ -63,7 +68,7 @@ std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::MeanAndValue(
   auto actor_features = actor_embedding_->forward(obs);
   auto critic_features =
       config_.share_embedding ? actor_features : critic_embedding_->forward(obs);
-  return {mu_head_->forward(actor_features), ValueFrom(critic_features, critic_extra)};
+  return {MuFrom(actor_features), ValueFrom(critic_features, critic_extra)};
 }
 
 torch::Tensor ActorCriticImpl::LogProb(const torch::Tensor& mean,

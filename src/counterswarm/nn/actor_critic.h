@@ -1,6 +1,6 @@
 // Actor-critic network for parameter-sharing PPO on set observations.
 //
-//   actor:  Embedding_π(obs) → Linear → μ (B × A);  σ = exp(log_std), log_std a learned
+//   actor:  Embedding_π(obs) → Linear [→ tanh if bound_mean] → μ (B × A);  σ = exp(log_std), log_std a learned
 //           state-independent vector (B-independent, A entries). The policy is an
 //           unsquashed diagonal Gaussian N(μ, σ²); the environment bounds the action itself
 //           (displacement = max_speed·dt·a / max(1, |a|)), so log-probabilities stay exact and
@@ -33,12 +33,19 @@ struct ModelConfig {
   // Initial log σ of the Gaussian policy. −0.5 → σ ≈ 0.6 of the unit action: enough
   // exploration while most samples stay inside the |a| ≤ 1 disc the env does not clip.
   double init_log_std = -0.5;
+  // μ = tanh(Linear(h)) instead of Linear(h). The env clips |a| to 1, so without a bound the
+  // mean can drift far outside the unit disc where every sample gives the same (max-speed)
+  // move: exploration dies and the policy can lock into a degenerate "all defenders run one
+  // way" behaviour (seen with concat and one attention seed, docs/ppo.md). Off by default:
+  // the committed Figure 3.2 runs used the unbounded mean.
+  bool bound_mean = false;
 
   template <class V>
   void Visit(V& v) {
     embedding.Visit(v);
     v("share_embedding", share_embedding);
     v("init_log_std", init_log_std);
+    v("bound_mean", bound_mean);
   }
   void Validate() const;
 };
@@ -74,6 +81,7 @@ class ActorCriticImpl : public torch::nn::Module {
 
  private:
   torch::Tensor ValueFrom(const torch::Tensor& features, const torch::Tensor& critic_extra);
+  torch::Tensor MuFrom(const torch::Tensor& features);
 
   ModelConfig config_;
   SetDims dims_;
