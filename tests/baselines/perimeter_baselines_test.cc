@@ -1,6 +1,8 @@
 #include "counterswarm/baselines/perimeter_baselines.h"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -105,6 +107,58 @@ TEST(PerimeterBaselines, TeamRewardMatchesTheThesisScale) {
   EXPECT_LT(g.mean_team_reward, 1050);
   const EvalResult r = EvaluatePolicy(c, 50, 2, MakeBaselinePolicy("random", 2));
   EXPECT_LT(r.mean_team_reward, -700);
+}
+
+// Reference greedy: sort every (d2, defender, attacker) pair, take closest-first.
+std::vector<int> ReferenceGreedyTargets(const PerimeterArena& a) {
+  struct P {
+    float d2;
+    int i, j;
+  };
+  std::vector<P> pairs;
+  for (int i = 0; i < a.num_defenders(); ++i)
+    for (int j = 0; j < a.num_attackers(); ++j) {
+      if (!a.attacker_alive()[j]) continue;
+      const float dx = a.attacker_x()[j] - a.defender_x()[i];
+      const float dy = a.attacker_y()[j] - a.defender_y()[i];
+      pairs.push_back({dx * dx + dy * dy, i, j});
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const P& x, const P& y) {
+    return std::tie(x.d2, x.i, x.j) < std::tie(y.d2, y.i, y.j);
+  });
+  std::vector<int> t(a.num_defenders(), -1);
+  std::vector<int> used(a.num_attackers(), 0);
+  for (const P& p : pairs) {
+    if (t[p.i] >= 0 || used[p.j]) continue;
+    t[p.i] = p.j;
+    used[p.j] = 1;
+  }
+  return t;
+}
+
+TEST(PerimeterBaselines, GreedyHeapEqualsSortedPairMatching) {
+  for (int trial = 0; trial < 30; ++trial) {
+    PerimeterConfig c;
+    c.num_defenders = 3 + trial % 17;
+    c.num_attackers = 2 + (trial * 7) % 19;
+    PerimeterArena a(c);
+    Rng rng(trial);
+    a.Reset(rng);
+    for (int j = 0; j < c.num_attackers; ++j)
+      a.SetAttacker(j, static_cast<float>(rng.Uniform(-10, 10)),
+                    static_cast<float>(rng.Uniform(-10, 10)), rng.Bernoulli(0.8));
+    const std::vector<int> want = ReferenceGreedyTargets(a);
+    std::vector<float> act(2 * c.num_defenders);
+    GreedyDefenders(a, act.data());
+    for (int i = 0; i < c.num_defenders; ++i) {
+      if (want[i] < 0) continue;  // spare: backs up on its nearest (not checked here)
+      const float dx = a.attacker_x()[want[i]] - a.defender_x()[i];
+      const float dy = a.attacker_y()[want[i]] - a.defender_y()[i];
+      const float n = std::max(std::hypot(dx, dy), static_cast<float>(c.StepLength()));
+      EXPECT_NEAR(act[2 * i], dx / n, 1e-5) << trial << " defender " << i;
+      EXPECT_NEAR(act[2 * i + 1], dy / n, 1e-5) << trial << " defender " << i;
+    }
+  }
 }
 
 }  // namespace

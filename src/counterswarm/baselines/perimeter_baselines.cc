@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "counterswarm/baselines/assignment.h"
@@ -26,25 +27,6 @@ void Toward(const PerimeterArena& arena, int i, double tx, double ty, float* act
   actions[2 * i + 1] = static_cast<float>(dy * s);
 }
 
-// Index of the live attacker nearest to defender i (−1 if none).
-int NearestLive(const PerimeterArena& arena, int i) {
-  const auto ax = arena.attacker_x(), ay = arena.attacker_y();
-  const auto alive = arena.attacker_alive();
-  const float x = arena.defender_x()[i], y = arena.defender_y()[i];
-  int best = -1;
-  float best_d2 = INFINITY;
-  for (int j = 0; j < arena.num_attackers(); ++j) {
-    if (!alive[j]) continue;
-    const float dx = ax[j] - x, dy = ay[j] - y;
-    const float d2 = dx * dx + dy * dy;
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = j;
-    }
-  }
-  return best;
-}
-
 }  // namespace
 
 void RandomDefenders(const PerimeterArena& arena, Rng& rng, float* actions) {
@@ -54,42 +36,70 @@ void RandomDefenders(const PerimeterArena& arena, Rng& rng, float* actions) {
 }
 
 void GreedyDefenders(const PerimeterArena& arena, float* actions) {
+  // Closest-first matching: repeatedly take the globally closest (defender, attacker) pair
+  // with both still free (ties by defender, then attacker index). Computed lazily with a
+  // heap holding each free defender's best free attacker — the same matching as sorting
+  // all D·A pairs, in O(D·A) for the first scan plus O(A) per conflict.
   const int D = arena.num_defenders(), A = arena.num_attackers();
   const auto ax = arena.attacker_x(), ay = arena.attacker_y();
   const auto alive = arena.attacker_alive();
-  struct Pair {
+  std::vector<uint8_t> taken(A, 0);
+  std::vector<int> target(D, -1), nearest(D, -1);
+  struct Entry {
     float d2;
     int i, j;
-  };
-  std::vector<Pair> pairs;
-  pairs.reserve(static_cast<size_t>(D) * arena.num_alive_attackers());
-  for (int i = 0; i < D; ++i) {
-    const float x = arena.defender_x()[i], y = arena.defender_y()[i];
-    for (int j = 0; j < A; ++j) {
-      if (!alive[j]) continue;
-      const float dx = ax[j] - x, dy = ay[j] - y;
-      pairs.push_back({dx * dx + dy * dy, i, j});
+    bool operator>(const Entry& o) const {
+      if (d2 != o.d2) return d2 > o.d2;
+      if (i != o.i) return i > o.i;
+      return j > o.j;
     }
+  };
+  // Best free attacker of defender i by (d2, j); -1 if none.
+  auto best_free = [&](int i, float* out_d2) {
+    const float x = arena.defender_x()[i], y = arena.defender_y()[i];
+    int best = -1;
+    float bd = INFINITY;
+    for (int j = 0; j < A; ++j) {
+      if (!alive[j] || taken[j]) continue;
+      const float dx = ax[j] - x, dy = ay[j] - y;
+      const float d2 = dx * dx + dy * dy;
+      if (d2 < bd) {
+        bd = d2;
+        best = j;
+      }
+    }
+    *out_d2 = bd;
+    return best;
+  };
+  std::vector<Entry> heap;
+  heap.reserve(D);
+  for (int i = 0; i < D; ++i) {
+    float d2;
+    const int j = best_free(i, &d2);
+    nearest[i] = j;  // nothing is taken yet: this is i's nearest live attacker
+    if (j >= 0) heap.push_back({d2, i, j});
   }
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) {
-    if (a.d2 != b.d2) return a.d2 < b.d2;
-    if (a.i != b.i) return a.i < b.i;
-    return a.j < b.j;
-  });
-  std::vector<int> target(D, -1);
-  std::vector<uint8_t> taken(A, 0);
-  int assigned = 0;
-  const int want = std::min(D, arena.num_alive_attackers());
-  for (const Pair& p : pairs) {
-    if (assigned == want) break;
-    if (target[p.i] >= 0 || taken[p.j]) continue;
-    target[p.i] = p.j;
-    taken[p.j] = 1;
-    ++assigned;
+  std::make_heap(heap.begin(), heap.end(), std::greater<>());
+  int free_attackers = arena.num_alive_attackers();
+  while (!heap.empty() && free_attackers > 0) {
+    std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+    const Entry e = heap.back();
+    heap.pop_back();
+    if (taken[e.j]) {  // stale: find this defender's next best free attacker
+      float d2;
+      const int j = best_free(e.i, &d2);
+      if (j >= 0) {
+        heap.push_back({d2, e.i, j});
+        std::push_heap(heap.begin(), heap.end(), std::greater<>());
+      }
+      continue;
+    }
+    target[e.i] = e.j;
+    taken[e.j] = 1;
+    --free_attackers;
   }
   for (int i = 0; i < D; ++i) {
-    int j = target[i];
-    if (j < 0) j = NearestLive(arena, i);  // spare defenders back up on their nearest
+    const int j = target[i] >= 0 ? target[i] : nearest[i];  // spares back up on their nearest
     if (j < 0) {
       actions[2 * i] = actions[2 * i + 1] = 0.f;
     } else {
@@ -112,9 +122,11 @@ void HungarianDefenders(const PerimeterArena& arena, float* actions) {
     std::fill(actions, actions + 2 * D, 0.f);
     return;
   }
-  // Cost = interception time; infeasible pairs (target escaping) cost a large constant plus
-  // the distance, so they are used only when nothing else is left.
+  // Cost = interception time. Pairs that cannot meet before the attacker is in the region
+  // (target escaping, or the interception point inside the region) cost a large constant
+  // plus the time / distance, so they are used only when nothing else is left.
   constexpr double kInfeasible = 1e6;
+  const double R = arena.config().RegionRadius();
   std::vector<double> cost(static_cast<size_t>(D) * L);
   std::vector<Intercept> plan(static_cast<size_t>(D) * L);
   for (int i = 0; i < D; ++i) {
@@ -123,8 +135,10 @@ void HungarianDefenders(const PerimeterArena& arena, float* actions) {
       const int j = live[k];
       const Intercept c = SolveIntercept(px, py, speed, ax[j], ay[j], avx[j], avy[j]);
       plan[static_cast<size_t>(i) * L + k] = c;
+      const bool in_time = c.feasible && c.x * c.x + c.y * c.y > R * R;
       cost[static_cast<size_t>(i) * L + k] =
-          c.feasible ? c.t_s : kInfeasible + std::hypot(ax[j] - px, ay[j] - py);
+          in_time ? c.t_s
+                  : kInfeasible + (c.feasible ? c.t_s : std::hypot(ax[j] - px, ay[j] - py));
     }
   }
   AssignmentSolver solver;

@@ -9,8 +9,10 @@
 //               defenders (more defenders than live attackers) take their nearest attacker;
 //               each flies straight at its target's current position at max speed.
 //   hungarian : optimal assignment minimising the sum of interception times (Hungarian
-//               algorithm, O(n³)), then each defender flies to the interception point of its
-//               target (constant-velocity intercept); unassigned defenders hold position.
+//               algorithm, O(n³)), where pairs that would meet only inside the region (or
+//               never) carry a large penalty; then each defender flies to the interception
+//               point of its target (constant-velocity intercept); spare defenders back up
+//               on the attacker they can intercept soonest.
 #pragma once
 
 #include <cstdint>

@@ -184,6 +184,14 @@ TEST(PerimeterArena, LossBeatsWinWhenBothCouldApply) {
   EXPECT_FALSE(r.win);
 }
 
+TEST(PerimeterArena, ScaledRegionDecidesTheLoss) {
+  PerimeterConfig c = Small(40, 2);
+  c.region_reference_defenders = 10;  // region 3 · sqrt(4) = 6 m
+  Scripted s(c);
+  s.arena.SetAttacker(0, 6.05f, 0.f);  // at 5.95 m after moving: inside the 6 m region
+  EXPECT_TRUE(s.Step().loss);
+}
+
 TEST(PerimeterArena, TimeLimitTruncates) {
   PerimeterConfig c = Small(2, 2);
   c.max_ticks = 3;

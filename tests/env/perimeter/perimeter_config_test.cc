@@ -57,6 +57,18 @@ TEST(PerimeterConfig, SpawnDistanceGrowsForHugeSwarms) {
   EXPECT_DOUBLE_EQ(c.EffectiveSpawnDistance(), 20.0);
 }
 
+TEST(PerimeterConfig, RegionCanScaleWithTheSwarm) {
+  PerimeterConfig c;
+  c.num_defenders = 1000;
+  EXPECT_DOUBLE_EQ(c.RegionRadius(), 3.0);  // fixed by default
+  c.region_reference_defenders = 10;
+  EXPECT_NEAR(c.RegionRadius(), 30.0, 1e-12);
+  c.num_defenders = 10;
+  EXPECT_DOUBLE_EQ(c.RegionRadius(), 3.0);
+  c.region_reference_defenders = -1;
+  EXPECT_THROW(c.Validate(), Error);
+}
+
 TEST(PerimeterConfig, BadInputIsAClearError) {
   EXPECT_NE(ErrorOf({"num_attackers=0"}).find("num_attackers must be in [1"), std::string::npos);
   EXPECT_NE(ErrorOf({"num_defenders=-3"}).find("num_defenders"), std::string::npos);

@@ -195,7 +195,7 @@ void PerimeterArena::Reset(Rng& rng) {
   }
   if (strategy_ == AttackerStrategy::kSpread) {
     const double half = 0.5 * config_.attackers.spread_angle_deg * std::numbers::pi / 180.0;
-    const double wr = config_.attackers.spread_waypoint_factor * config_.region_radius_m;
+    const double wr = config_.attackers.spread_waypoint_factor * config_.RegionRadius();
     for (int j = 0; j < A; ++j) {
       const double phi = bearing + rng.Uniform(-half, half);
       att_wp_x_[j] = static_cast<float>(wr * std::cos(phi));
@@ -417,7 +417,7 @@ StepResult PerimeterArena::Step(const float* actions) {
   ResolveInterdictions(&result);
   ++tick_;
   // 5. terminations.
-  const float R = static_cast<float>(config_.region_radius_m);
+  const float R = static_cast<float>(config_.RegionRadius());
   const float R2 = R * R;
   bool breach = false;
   for (int j = 0; j < A; ++j) {

@@ -85,10 +85,18 @@ void PerimeterConfig::Validate() const {
   ThrowUnless(Finite(spawn_clearance_m) && spawn_clearance_m >= 0,
               "spawn_clearance_m must be >= 0 m, got {}", spawn_clearance_m);
   ThrowUnless(max_ticks >= 1, "max_ticks must be >= 1, got {}", max_ticks);
+  ThrowUnless(region_reference_defenders >= 0,
+              "region_reference_defenders must be >= 0 (0 = fixed region radius), got {}",
+              region_reference_defenders);
   rewards.Validate();
   observation.Validate();
   attackers.Validate();
   radio.Validate();
+}
+
+double PerimeterConfig::RegionRadius() const {
+  if (region_reference_defenders <= 0) return region_radius_m;
+  return region_radius_m * std::sqrt(static_cast<double>(num_defenders) / region_reference_defenders);
 }
 
 double PerimeterConfig::SpawnRadius(int n) const {
@@ -97,7 +105,7 @@ double PerimeterConfig::SpawnRadius(int n) const {
 
 double PerimeterConfig::EffectiveSpawnDistance() const {
   return std::max(spawn_distance_m, SpawnRadius(num_attackers) + spawn_clearance_m +
-                                        std::max(region_radius_m, SpawnRadius(num_defenders)));
+                                        std::max(RegionRadius(), SpawnRadius(num_defenders)));
 }
 
 }  // namespace counterswarm::env::perimeter

@@ -130,6 +130,11 @@ struct PerimeterConfig {
   // Radius of the sensitive region around the origin, m. A live attacker at distance
   // <= region_radius_m from the origin ends the episode as a loss. (calibrated)
   double region_radius_m = 3.0;
+  // 0: the region radius is region_radius_m at every swarm size. N0 > 0: it grows like the
+  // defenders' spawn disc, region_radius_m · sqrt(num_defenders / N0), so the whole scene
+  // is self-similar in N (at constant density a fixed region lets a dense random screen
+  // win at large N; docs/perimeter.md).
+  int region_reference_defenders = 0;
   // A defender within this distance of a live attacker eliminates it, m. (calibrated)
   double interdiction_radius_m = 0.5;
   // Distance between the defenders' spawn centre (the origin) and the attackers' spawn
@@ -160,6 +165,7 @@ struct PerimeterConfig {
     v("dt_s", dt_s);
     v("max_speed_mps", max_speed_mps);
     v("region_radius_m", region_radius_m);
+    v("region_reference_defenders", region_reference_defenders);
     v("interdiction_radius_m", interdiction_radius_m);
     v("spawn_distance_m", spawn_distance_m);
     v("spawn_radius_per_sqrt_agent_m", spawn_radius_per_sqrt_agent_m);
@@ -173,10 +179,12 @@ struct PerimeterConfig {
   /// Throws Error naming the key, the value and what was expected.
   void Validate() const;
 
+  /// Radius of the region actually used, m (see region_reference_defenders).
+  double RegionRadius() const;
   /// Spawn-disc radius of a side of `n` agents, m.
   double SpawnRadius(int n) const;
   /// Distance of the attackers' spawn centre from the origin actually used, m:
-  /// max(spawn_distance_m, r_A + clearance + max(region_radius_m, r_D)), r_X = SpawnRadius.
+  /// max(spawn_distance_m, r_A + clearance + max(RegionRadius(), r_D)), r_X = SpawnRadius.
   double EffectiveSpawnDistance() const;
   /// Maximum displacement per tick, m (max_speed_mps · dt_s).
   double StepLength() const { return max_speed_mps * dt_s; }

@@ -52,7 +52,7 @@ EpisodeStats RecordPerimeterReplay(const PerimeterConfig& config, uint64_t seed,
   w.AddChannel("position", 2);
   w.AddChannel("alive", 1);
   w.SetConfig(ConfigJson(config));
-  w.SetScene({{"region_radius_m", config.region_radius_m},
+  w.SetScene({{"region_radius_m", config.RegionRadius()},
               {"interdiction_radius_m", config.interdiction_radius_m},
               {"defender_spawn_center", {0.0, 0.0}},
               {"defender_spawn_radius_m", config.SpawnRadius(D)},
