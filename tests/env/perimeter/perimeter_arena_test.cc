@@ -451,8 +451,10 @@ TEST(PerimeterObservation, SensingRadiusAndKNearestEqualBruteForce) {
   struct Case {
     double radius;
     int k_mates, k_foes;
+    float foe_offset_m;  // attackers shifted this far in +x (queries outside their box)
   };
-  for (const Case& cs : {Case{3.0, 0, 0}, Case{0.0, 5, 7}, Case{4.0, 6, 4}, Case{50.0, 3, 3}}) {
+  for (const Case& cs : {Case{3.0, 0, 0, 0}, Case{0.0, 5, 7, 0}, Case{4.0, 6, 4, 0},
+                         Case{50.0, 3, 3, 0}, Case{0.0, 9, 7, 200}, Case{0.0, 1, 80, 0}}) {
     PerimeterConfig c = Small(300, 300);
     c.observation.sensing_radius_m = cs.radius;
     c.observation.max_mates = cs.k_mates;
@@ -462,7 +464,7 @@ TEST(PerimeterObservation, SensingRadiusAndKNearestEqualBruteForce) {
     arena.Reset(rng);
     // Bring the swarms together and kill some attackers so the sets are mixed.
     for (int j = 0; j < 300; ++j) {
-      arena.SetAttacker(j, static_cast<float>(rng.Uniform(-15, 15)),
+      arena.SetAttacker(j, cs.foe_offset_m + static_cast<float>(rng.Uniform(-15, 15)),
                         static_cast<float>(rng.Uniform(-15, 15)), j % 5 != 0);
     }
     std::vector<uint8_t> heard(300 * 300);

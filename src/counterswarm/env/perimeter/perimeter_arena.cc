@@ -65,6 +65,10 @@ PerimeterArena::PerimeterArena(const PerimeterConfig& config)
   if (obs.sensing_radius_m > 0) {
     sense_def_.Reserve(D, static_cast<float>(obs.sensing_radius_m));
     sense_att_.Reserve(A, static_cast<float>(obs.sensing_radius_m));
+  } else if (limited_sensing_) {
+    // k-nearest without a radius: grids with a per-step cell size (expanding search).
+    sense_def_.Reserve(D, 1.f);
+    sense_att_.Reserve(A, 1.f);
   }
   near_key_.assign(std::max(D, A), 0);
   if (obs.radio_mates) {
@@ -493,11 +497,59 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
   const float rs = static_cast<float>(config_.observation.sensing_radius_m);
   const bool radius = rs > 0.f;
   const float rs2 = radius ? rs * rs : INFINITY;
+  // k nearest without a radius: above kKnnGridMin agents, an expanding search on a grid
+  // whose cells hold ~k points on average (a square query of half-width r contains the disc
+  // of radius r, so once k eligible points lie within r the k nearest are among the
+  // candidates); below, brute force.
+  constexpr int kKnnGridMin = 64;
+  const bool knn_mates = !radius && write_mates && D > kKnnGridMin;
+  const bool knn_foes = !radius && num_alive_ > kKnnGridMin;
+  auto knn_cell = [](const float* x, const float* y, const uint8_t* inc, int n, int live, int k) {
+    float lx = INFINITY, ly = INFINITY, hx = -INFINITY, hy = -INFINITY;
+    for (int j = 0; j < n; ++j) {
+      if (inc && !inc[j]) continue;
+      lx = std::min(lx, x[j]);
+      hx = std::max(hx, x[j]);
+      ly = std::min(ly, y[j]);
+      hy = std::max(hy, y[j]);
+    }
+    const float area = std::max((hx - lx) * (hy - ly), 1e-6f);
+    return std::max(std::sqrt(area * static_cast<float>(k) / static_cast<float>(std::max(live, 1))), 1e-3f);
+  };
   if (radius) {
     if (write_mates) sense_def_.Build(def_x_.data(), def_y_.data(), nullptr, D);
     sense_att_.Build(att_x_.data(), att_y_.data(), att_alive_.data(), A);
+  } else {
+    if (knn_mates) {
+      sense_def_.SetCell(knn_cell(def_x_.data(), def_y_.data(), nullptr, D, D, M));
+      sense_def_.Build(def_x_.data(), def_y_.data(), nullptr, D);
+    }
+    if (knn_foes) {
+      sense_att_.SetCell(knn_cell(att_x_.data(), att_y_.data(), att_alive_.data(), A, num_alive_, F));
+      sense_att_.Build(att_x_.data(), att_y_.data(), att_alive_.data(), A);
+    }
   }
   uint64_t* keys = near_key_.data();
+  // Expanding k-nearest search: gathers candidates into keys (via `add`, which counts in
+  // `count`) until at least k of them lie within the query radius or the whole grid is
+  // covered. Returns nothing; `count` holds the candidates gathered.
+  auto knn_gather = [&](const SpatialHash& g, float qx, float qy, int k, int* count,
+                        auto&& add) {
+    float r = g.built_cell();
+    for (;;) {
+      *count = 0;
+      int visited = 0;
+      g.ForEachCandidate(qx, qy, r, [&](int j, float px, float py) {
+        ++visited;
+        add(j, px, py);
+      });
+      const uint32_t r2_bits = FloatBits(r * r);
+      int within = 0;
+      for (int c = 0; c < *count; ++c) within += (keys[c] >> 32) <= r2_bits;
+      if (within >= k || visited == g.size()) return;  // enough, or every point seen
+      r *= 2.f;
+    }
+  };
   auto select = [&](int count, int limit) {
     // Puts the `limit` smallest keys first, sorted; returns how many are kept. Sets are
     // small (a sensing disc holds ~10–30 agents), so insertion sort beats std::sort there.
@@ -538,6 +590,8 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
     if (write_mates) {
       if (radius) {
         sense_def_.ForEachCandidate(sx, sy, rs, add_mate);
+      } else if (knn_mates) {
+        knn_gather(sense_def_, sx, sy, M, &count, add_mate);
       } else {
         for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
       }
@@ -564,6 +618,8 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
     };
     if (radius) {
       sense_att_.ForEachCandidate(sx, sy, rs, add_foe);  // only live attackers are binned
+    } else if (knn_foes) {
+      knn_gather(sense_att_, sx, sy, F, &count, add_foe);
     } else {
       for (int j = 0; j < A; ++j)
         if (att_alive_[j]) add_foe(j, att_x_[j], att_y_[j]);

@@ -35,6 +35,7 @@ void SpatialHash::Build(const float* x, const float* y, const uint8_t* include, 
     ++count;
   }
   num_points_ = count;
+  extent_ = count ? std::max(hx - lx, hy - ly) : 0.f;
   if (count == 0) {
     nx_ = ny_ = 0;
     return;

@@ -24,6 +24,11 @@ class SpatialHash {
   float cell() const { return cell_; }
   /// The cell side of the last Build (>= cell()), m.
   float built_cell() const { return 1.f / inv_; }
+  /// Changes the requested cell side for the next Build, m (> 0).
+  void SetCell(float cell) { cell_ = cell; }
+  /// Points binned by the last Build, and the larger side of their bounding box, m.
+  int size() const { return num_points_; }
+  float extent() const { return extent_; }
 
   /// Bins points (x[i], y[i]) for i in [0, n) with include[i] != 0 (include may be null).
   /// Coordinates must be finite.
@@ -65,6 +70,7 @@ class SpatialHash {
   int64_t nx_ = 0, ny_ = 0;
   int64_t max_cells_ = 0;
   int num_points_ = 0;
+  float extent_ = 0.f;
   std::vector<int> start_;           // (cells + 1) prefix sums in row-major cell order
   std::vector<int> items_;           // point indices in cell order
   std::vector<float> px_, py_;       // coordinates in cell order
