@@ -217,6 +217,16 @@ TEST(PerimeterArena, ActionsAreClippedToMaxSpeed) {
   EXPECT_NEAR(s.arena.defender_y()[2], 20.f + 0.8f * step, 1e-5);
 }
 
+TEST(PerimeterArena, HugeFiniteActionsKeepTheirDirection) {
+  Scripted s(Small(1, 1));
+  const float step = static_cast<float>(s.arena.config().StepLength());
+  std::vector<float> a = {3e30f, -4e30f};
+  s.arena.Step(a.data());
+  EXPECT_NEAR(s.arena.defender_x()[0], -50.f + 0.6f * step, 1e-5);
+  EXPECT_NEAR(s.arena.defender_y()[0], -0.8f * step, 1e-5);
+  EXPECT_EQ(s.arena.sanitized_actions(), 0);
+}
+
 TEST(PerimeterArena, NonFiniteActionsAreZeroAndCounted) {
   Scripted s(Small(3, 1));
   std::vector<float> a = {NAN, 1.f, 1.f, INFINITY, 1.f, 0.f};

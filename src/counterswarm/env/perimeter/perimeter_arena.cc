@@ -408,7 +408,13 @@ StepResult PerimeterArena::Step(const float* actions) {
       ++sanitized_actions_;
       ax = ay = 0.f;
     }
-    const float n2 = ax * ax + ay * ay;
+    float n2 = ax * ax + ay * ay;
+    if (n2 == INFINITY) {  // huge but finite: normalise first so the square cannot overflow
+      const float m = std::max(std::abs(ax), std::abs(ay));
+      ax /= m;
+      ay /= m;
+      n2 = ax * ax + ay * ay;
+    }
     const float s = n2 > 1.f ? step / std::sqrt(n2) : step;
     def_x_[i] += s * ax;
     def_y_[i] += s * ay;
