@@ -347,6 +347,9 @@ void RunCurves(const CurvesOptions& o) {
     if (fs::exists(time_file)) {
       timing = io::ReadFile(time_file);
       while (!timing.empty() && (timing.back() == '\n' || timing.back() == '\r')) timing.pop_back();
+      for (auto& ch : timing) {
+        if (ch == '\n' || ch == '"') ch = ';';
+      }
     }
     csv << fmt::format("{},{},{},{},{},{},{:.1f},{:.1f},{:.1f},{:.3f},{:.2f},{:.1f},\"{}\"\n",
                        d.filename().string(), c.model.embedding.kind, c.run.seed,

@@ -223,10 +223,18 @@ TEST(ActorCritic, ShapesInitAndSharing) {
   EXPECT_LT(mu.abs().max().item<float>(), 0.1f);
   EXPECT_TRUE(torch::allclose(separate->Value(b, extra), v));
   EXPECT_THROW(separate->Value(b, torch::Tensor()), Error);  // centralized input missing
+  // The centralized critic reads the global view: team features in place of `self`, sets
+  // shifted by the observer's own position (relative → region-centred).
+  const auto view = separate->CriticView(b, extra);
+  EXPECT_TRUE(torch::allclose(view.self, extra));
+  EXPECT_TRUE(torch::allclose(view.foes.narrow(2, 0, 2),
+                              b.foes.narrow(2, 0, 2) + b.self.unsqueeze(1)));
   mc.share_embedding = true;
-  ActorCritic shared(mc, Dims(3, 4), 2, 3);
+  EXPECT_THROW(ActorCritic(mc, Dims(3, 4), 2, 3), Error);  // shared trunk + global critic
+  ActorCritic shared(mc, Dims(3, 4), 2, 0);
+  ActorCritic separate0(ModelConfig{mc.embedding, false, mc.init_log_std, false}, Dims(3, 4), 2, 0);
   int64_t n_sep = 0, n_shared = 0;
-  for (const auto& p : separate->parameters()) n_sep += p.numel();
+  for (const auto& p : separate0->parameters()) n_sep += p.numel();
   for (const auto& p : shared->parameters()) n_shared += p.numel();
   EXPECT_LT(n_shared, n_sep);
 }

@@ -20,11 +20,18 @@ ActorCriticImpl::ActorCriticImpl(const ModelConfig& config, const SetDims& dims,
   ThrowUnless(action_dim >= 1, "action_dim must be >= 1, got {}", action_dim);
   ThrowUnless(critic_extra_dim >= 0, "critic_extra_dim must be >= 0, got {}", critic_extra_dim);
   actor_embedding_ = register_module("actor_embedding", MakeEmbedding(config.embedding, dims));
+  ThrowUnless(!(config.share_embedding && critic_extra_dim > 0),
+              "model.share_embedding cannot be combined with a centralized critic "
+              "(ppo.centralized_critic): the critic then reads the global view");
   if (config.share_embedding) {
     critic_embedding_ = actor_embedding_;
   } else {
+    // A centralized critic reads the global view: team features in place of `self`, sets in
+    // region-centred coordinates (see CriticView).
+    SetDims cdims = dims;
+    if (critic_extra_dim > 0) cdims.self_dim = critic_extra_dim;
     critic_embedding_ =
-        register_module("critic_embedding", MakeEmbedding(config.embedding, dims));
+        register_module("critic_embedding", MakeEmbedding(config.embedding, cdims));
   }
   mu_head_ = register_module("mu_head",
                              torch::nn::Linear(actor_embedding_->output_dim(), action_dim));
@@ -59,15 +66,33 @@ torch::Tensor ActorCriticImpl::ValueFrom(const torch::Tensor& features,
   return value_head_->forward(torch::cat({features, critic_extra}, 1)).squeeze(-1);
 }
 
+SetBatch ActorCriticImpl::CriticView(const SetBatch& obs, const torch::Tensor& critic_extra) const {
+  if (critic_extra_dim_ == 0) return obs;
+  ThrowUnless(critic_extra.defined() && critic_extra.dim() == 2 &&
+                  critic_extra.size(1) == critic_extra_dim_ &&
+                  critic_extra.size(0) == obs.batch_size(),
+              "critic expects {} extra (centralized) inputs per row", critic_extra_dim_);
+  if (!relative_obs_) return {critic_extra, obs.mates, obs.mate_mask, obs.foes, obs.foe_mask};
+  // Relative → region-centred: add the observer's own position (self[0:2]).
+  const auto own = obs.self.narrow(1, 0, 2).unsqueeze(1);  // B × 1 × 2
+  auto mates = obs.mates.clone();
+  mates.narrow(2, 0, 2).add_(own);
+  auto foes = obs.foes.clone();
+  foes.narrow(2, 0, 2).add_(own);
+  return {critic_extra, mates * obs.mate_mask.unsqueeze(-1), obs.mate_mask,
+          foes * obs.foe_mask.unsqueeze(-1), obs.foe_mask};
+}
+
 torch::Tensor ActorCriticImpl::Value(const SetBatch& obs, const torch::Tensor& critic_extra) {
-  return ValueFrom(critic_embedding_->forward(obs), critic_extra);
+  return ValueFrom(critic_embedding_->forward(CriticView(obs, critic_extra)), critic_extra);
 }
 
 std::pair<torch::Tensor, torch::Tensor> ActorCriticImpl::MeanAndValue(
     const SetBatch& obs, const torch::Tensor& critic_extra) {
   auto actor_features = actor_embedding_->forward(obs);
-  auto critic_features =
-      config_.share_embedding ? actor_features : critic_embedding_->forward(obs);
+  auto critic_features = config_.share_embedding
+                             ? actor_features
+                             : critic_embedding_->forward(CriticView(obs, critic_extra));
   return {MuFrom(actor_features), ValueFrom(critic_features, critic_extra)};
 }
 

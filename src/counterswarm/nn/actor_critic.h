@@ -83,6 +83,19 @@ class ActorCriticImpl : public torch::nn::Module {
   torch::Tensor ValueFrom(const torch::Tensor& features, const torch::Tensor& critic_extra);
   torch::Tensor MuFrom(const torch::Tensor& features);
 
+ public:
+  /// The critic's input: `obs` itself, or with a centralized critic the global view
+  /// (critic_extra in place of self; mates/foes shifted to region-centred coordinates when
+  /// the observation is relative). The global view cannot be changed by one defender
+  /// moving relative to the others, which the decentralized critic's relative inputs can:
+  /// see docs/ppo.md ("collapse").
+  SetBatch CriticView(const SetBatch& obs, const torch::Tensor& critic_extra) const;
+  /// Whether observations are relative to the observer (default) or region-centred.
+  void set_relative_obs(bool relative) { relative_obs_ = relative; }
+
+ private:
+  bool relative_obs_ = true;
+
   ModelConfig config_;
   SetDims dims_;
   int action_dim_, critic_extra_dim_;

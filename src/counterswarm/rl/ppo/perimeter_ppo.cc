@@ -144,6 +144,7 @@ PerimeterPpo::PerimeterPpo(const TrainConfig& config) : config_(config) {
                                                 config_.run.seed, pool_.get());
   const int extra = config_.ppo.centralized_critic ? CentralizedDim(spec_) : 0;
   model_ = nn::ActorCritic(config_.model, DimsOf(spec_), spec_.action_dim, extra);
+  model_->set_relative_obs(!config_.env.observation.absolute);
   optimizer_ = std::make_unique<torch::optim::Adam>(
       model_->parameters(),
       torch::optim::AdamOptions(config_.ppo.learning_rate).eps(config_.ppo.adam_eps));
@@ -528,6 +529,7 @@ std::pair<nn::ActorCritic, TrainConfig> LoadPolicyCheckpoint(const std::filesyst
   const auto spec = ep::MakeSpec(config.env);
   const int extra = config.ppo.centralized_critic ? CentralizedDim(spec) : 0;
   nn::ActorCritic model(config.model, DimsOf(spec), spec.action_dim, extra);
+  model->set_relative_obs(!config.env.observation.absolute);
   torch::serialize::InputArchive model_ar;
   ar.read("model", model_ar);
   model->load(model_ar);
