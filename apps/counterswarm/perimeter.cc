@@ -26,6 +26,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/common/progress.h"
+#include "counterswarm/comms/radio_config.h"
 #include "counterswarm/env/perimeter/perimeter_replay.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/metrics_csv.h"
@@ -112,6 +113,10 @@ struct EvalOptions {
   int replays = 1;
   bool no_baselines = false;
   bool sampled = true;
+  // Radio models (comms spec strings, e.g. "full", "disk:3", "pister_hack") under which the
+  // trained size is also evaluated: the teammate set M then holds only the teammates heard
+  // this tick (env.observation.radio_mates = true; issue 4). Empty: no radio rows.
+  std::vector<std::string> radios = {"full", "disk:3", "disk:10", "friis_lower", "pister_hack"};
 };
 
 struct EvalRow {
@@ -134,7 +139,8 @@ ep::PerimeterConfig SizedConfig(const ep::PerimeterConfig& base, int d, int a, i
   return c;
 }
 
-void RunEval(const EvalOptions& o) {
+void RunEval(EvalOptions o) {
+  if (o.radios.size() == 1 && o.radios[0] == "none") o.radios.clear();
   const fs::path run(o.run_dir);
   const fs::path ckpt = o.checkpoint.empty() ? run / "checkpoints" / "latest.pt"
                                              : fs::path(o.checkpoint);
@@ -153,6 +159,7 @@ void RunEval(const EvalOptions& o) {
   struct Scenario {
     std::string name, strategy;
     int d, a;
+    std::string radio;  // comms spec; empty = the trained config's teammate sensing
   };
   std::vector<Scenario> scenarios;
   for (const char* s : {"straight", "spread", "swerve"}) {
@@ -165,6 +172,10 @@ void RunEval(const EvalOptions& o) {
   scenarios.push_back({"unequal", "straight", d0, std::max(1, a0 / 2)});
   scenarios.push_back({"unequal", "straight", d0, 2 * a0});
   scenarios.push_back({"unequal", "straight", 2 * d0, a0});
+  for (const auto& spec : o.radios) {
+    comms::ParseRadioSpec(spec);  // bad specs fail here, before any episode runs
+    scenarios.push_back({"radio " + spec, "straight", d0, a0, spec});
+  }
 
   std::vector<EvalRow> rows;
   Progress progress("perimeter eval", static_cast<int64_t>(scenarios.size()), "scenarios");
@@ -172,6 +183,10 @@ void RunEval(const EvalOptions& o) {
   for (const auto& sc : scenarios) {
     ep::PerimeterConfig c = SizedConfig(base, sc.d, sc.a, o.max_set);
     c.attackers.strategy = sc.strategy;
+    if (!sc.radio.empty()) {
+      c.radio = comms::ParseRadioSpec(sc.radio, c.radio);
+      c.observation.radio_mates = true;
+    }
     const int biggest = std::max(sc.d, sc.a);
     // Fewer episodes for huge swarms (each episode costs ~N² without limits).
     const int episodes = biggest > 100 ? std::max(3, o.episodes / 20)
@@ -282,6 +297,10 @@ void SetupEval(CLI::App& cmd) {
                  "more than this many (0 = never cap)");
   cmd.add_option("--replays", o->replays, "replays per attacker strategy to record");
   cmd.add_flag("--no-baselines", o->no_baselines, "skip the random/greedy/hungarian rows");
+  cmd.add_option("--radios", o->radios,
+                 "radio models for teammate messages at the trained size (comms specs, e.g. "
+                 "full,disk:3,pister_hack; 'none' for no radio rows)")
+      ->delimiter(',');
   cmd.add_flag("!--no-sampled", o->sampled,
                "skip the <embedding>-sampled rows (actions sampled from the policy instead of "
                "its mean)");
