@@ -205,7 +205,8 @@ void RunEval(EvalOptions o) {
     };
     run_one(kind, learned.AsPolicy());
     if (o.sampled) run_one(kind + "-sampled", sampled.AsPolicy());
-    if (!o.no_baselines) {
+    // Baselines see the whole arena (no teammate radio), so radio rows leave them out.
+    if (!o.no_baselines && sc.radio.empty()) {
       for (const auto& b : baselines::BaselineNames()) {
         // The Hungarian baseline is O(N³) per tick: skip it for huge swarms.
         if (b == "hungarian" && biggest > 200) continue;

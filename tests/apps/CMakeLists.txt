@@ -32,3 +32,46 @@ if(TARGET cs_world)
   set_tests_properties(cli_fly_survey PROPERTIES
                        PASS_REGULAR_EXPRESSION "mission completed: all drones")
 endif()
+
+# Perimeter and formation verbs end to end (tiny budgets; each a few seconds).
+if(TARGET cs_baselines)
+  add_test(NAME cli_perimeter_baselines
+           COMMAND counterswarm perimeter baselines --episodes 20 --seed 3)
+  set_tests_properties(cli_perimeter_baselines PROPERTIES PASS_REGULAR_EXPRESSION "greedy")
+  add_test(NAME cli_perimeter_baselines_bad COMMAND counterswarm perimeter baselines --attackers 0)
+  set_tests_properties(cli_perimeter_baselines_bad PROPERTIES
+                       PASS_REGULAR_EXPRESSION "error: .*attackers")
+endif()
+if(TARGET cs_env_formation)
+  add_test(NAME cli_formation_run
+           COMMAND counterswarm formation run --model disk:10 --agents 25 --seed 2
+                   --out ${CMAKE_BINARY_DIR}/test-runs/formation-run)
+  add_test(NAME cli_formation_bad_model
+           COMMAND counterswarm formation run --model nosuchradio --out ${CMAKE_BINARY_DIR}/test-runs/formation-bad)
+  set_tests_properties(cli_formation_bad_model PROPERTIES PASS_REGULAR_EXPRESSION "error: .*nosuchradio")
+endif()
+if(TARGET cs_rl_ppo)
+  # train (2 v 2, a few thousand env steps) -> eval at other sizes and under radio models.
+  set(cs_ppo_run ${CMAKE_BINARY_DIR}/test-runs/perimeter-train)
+  add_test(NAME cli_perimeter_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${cs_ppo_run})
+  set_tests_properties(cli_perimeter_clean PROPERTIES FIXTURES_SETUP perimeter_clean)
+  add_test(NAME cli_perimeter_train
+           COMMAND counterswarm perimeter train --embedding mean --defenders 2 --attackers 2
+                   --steps 4096 --seed 1 --quiet --out ${cs_ppo_run})
+  set_tests_properties(cli_perimeter_train PROPERTIES FIXTURES_REQUIRED perimeter_clean
+                       FIXTURES_SETUP perimeter_run)
+  add_test(NAME cli_perimeter_eval
+           COMMAND counterswarm perimeter eval ${cs_ppo_run} --episodes 4 --sizes 3
+                   --radios full,disk:3 --replays 1 --no-sampled)
+  set_tests_properties(cli_perimeter_eval PROPERTIES FIXTURES_REQUIRED perimeter_run
+                       PASS_REGULAR_EXPRESSION "radio disk:3")
+  add_test(NAME cli_perimeter_eval_bad_radio
+           COMMAND counterswarm perimeter eval ${cs_ppo_run} --radios warp_drive)
+  set_tests_properties(cli_perimeter_eval_bad_radio PROPERTIES FIXTURES_REQUIRED perimeter_run
+                       PASS_REGULAR_EXPRESSION "error: .*warp_drive")
+  add_test(NAME cli_perimeter_train_exists
+           COMMAND counterswarm perimeter train --embedding mean --defenders 2 --attackers 2
+                   --steps 4096 --out ${cs_ppo_run})
+  set_tests_properties(cli_perimeter_train_exists PROPERTIES FIXTURES_REQUIRED perimeter_run
+                       PASS_REGULAR_EXPRESSION "already holds a run")
+endif()
