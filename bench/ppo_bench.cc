@@ -1,9 +1,9 @@
 // `counterswarm bench ppo`: parameter-sharing PPO throughput at 10 v 10 per embedding.
-//   BM_PpoRollout/<embedding>  agent samples/s of the rollout (env step + batched forward
-//                              of E·D = 320 defenders + sampling + storage)
-//   BM_PpoUpdate/<embedding>   agent samples/s of one PPO update (4 epochs × minibatches of
-//                              4096) over one rollout buffer (20480 samples)
-//   BM_PpoIteration/<embedding> both, as training runs them (env steps/s = samples/s / 10)
+//   BM_PpoIteration/<embedding>  one iteration with the training defaults, as training runs
+//     it: rollout (env step + batched forward of E·D = 160 defenders + sampling + storage,
+//     16 arenas × 512 ticks = 81 920 samples), then the update (4 epochs × minibatches of
+//     4096). Counters: env steps/s (= samples/s / 10), rollout_samples_per_s,
+//     update_samples_per_s.
 // Thread counts are the training defaults (1 torch thread, env inline); OpenBLAS's core
 // type is reported in the context (OPENBLAS_CORETYPE, set by the binary's re-exec).
 #if defined(COUNTERSWARM_HAVE_TORCH) && __has_include("counterswarm/rl/ppo/perimeter_ppo.h")

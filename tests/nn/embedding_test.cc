@@ -1,6 +1,7 @@
 // Set embeddings and the actor-critic: invariances, edge cases, shapes, bad input.
 #include "counterswarm/nn/embedding.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -247,18 +248,23 @@ namespace {
 
 TEST(SmallBmm, MatchesTorchBmmInValueAndGradient) {
   torch::manual_seed(4);
-  auto a = torch::randn({7, 3, 5}, torch::requires_grad());
-  auto b = torch::randn({7, 5, 4}, torch::requires_grad());
-  auto w = torch::randn({7, 3, 4});
-  auto y = SmallBmm(a, b);
-  EXPECT_TRUE(torch::allclose(y, torch::bmm(a, b), 1e-5, 1e-5));
-  (y * w).sum().backward();
-  auto ga = a.grad().clone(), gb = b.grad().clone();
-  a.grad().zero_();
-  b.grad().zero_();
-  (torch::bmm(a, b) * w).sum().backward();
-  EXPECT_TRUE(torch::allclose(ga, a.grad(), 1e-5, 1e-5));
-  EXPECT_TRUE(torch::allclose(gb, b.grad(), 1e-5, 1e-5));
+  // (n, k, m): the generic path and the fixed widths 10, 16, 32 (forward and both grads).
+  for (auto [n, k, m] : {std::array<int64_t, 3>{3, 5, 4}, {10, 16, 10}, {11, 10, 16},
+                         {4, 16, 32}}) {
+    auto a = torch::randn({7, n, k}, torch::requires_grad());
+    auto b = torch::randn({7, k, m}, torch::requires_grad());
+    auto w = torch::randn({7, n, m});
+    auto y = SmallBmm(a, b);
+    EXPECT_TRUE(torch::allclose(y, torch::bmm(a, b), 1e-5, 1e-5)) << n << " " << k << " " << m;
+    (y * w).sum().backward();
+    auto ga = a.grad().clone(), gb = b.grad().clone();
+    a.grad().zero_();
+    b.grad().zero_();
+    (torch::bmm(a, b) * w).sum().backward();
+    EXPECT_TRUE(torch::allclose(ga, a.grad(), 1e-5, 1e-5)) << n << " " << k << " " << m;
+    EXPECT_TRUE(torch::allclose(gb, b.grad(), 1e-5, 1e-5)) << n << " " << k << " " << m;
+  }
+  auto a = torch::randn({7, 3, 5});
   // Non-contiguous inputs (a transposed view) work too.
   auto bt = torch::randn({7, 4, 5});
   EXPECT_TRUE(torch::allclose(SmallBmm(a, bt.transpose(1, 2)), torch::bmm(a, bt.transpose(1, 2)),

@@ -21,8 +21,9 @@ ActorCriticImpl::ActorCriticImpl(const ModelConfig& config, const SetDims& dims,
   ThrowUnless(critic_extra_dim >= 0, "critic_extra_dim must be >= 0, got {}", critic_extra_dim);
   actor_embedding_ = register_module("actor_embedding", MakeEmbedding(config.embedding, dims));
   ThrowUnless(!(config.share_embedding && critic_extra_dim > 0),
-              "model.share_embedding cannot be combined with a centralized critic "
-              "(ppo.centralized_critic): the critic then reads the global view");
+              "model.share_embedding = true cannot be combined with the centralized critic "
+              "(ppo.centralized_critic = true, the default): that critic reads the global view, "
+              "not the actor's input; set ppo.centralized_critic = false to share the embedding");
   if (config.share_embedding) {
     critic_embedding_ = actor_embedding_;
   } else {

@@ -250,6 +250,41 @@ TEST(PerimeterArenaDeathTest, StepAfterTheEndAborts) {
   EXPECT_DEATH(s.Step(), "call Reset");
 }
 
+// The reward landscape the learner climbs: noisy defenders (σ = 0.6, the PPO policy's
+// initial noise) drifting toward the attackers (+x) must earn more than drifting away. This
+// pins the diagnosis of the "flee" collapse (docs/ppo.md): fleeing is never favoured by the
+// arena itself, only by a learner that trusts a bootstrapped critic.
+TEST(PerimeterArena, DriftingTowardTheAttackersPaysAndFleeingDoesNot) {
+  auto mean_team_reward = [](float bias, double* interdictions) {
+    const PerimeterConfig c;
+    PerimeterArena arena(c);
+    Rng spawn(7), noise(9);
+    std::vector<float> actions(2 * c.num_defenders);
+    double team = 0, hits = 0;
+    const int episodes = 200;
+    for (int e = 0; e < episodes; ++e) {
+      arena.Reset(spawn);
+      while (!arena.done()) {
+        for (auto& a : actions) a = static_cast<float>(0.6 * noise.Normal());
+        for (int i = 0; i < c.num_defenders; ++i) actions[2 * i] += bias;
+        hits += arena.Step(actions.data()).interdictions;
+      }
+      team += arena.episode_team_reward();
+    }
+    *interdictions = hits / episodes;
+    return team / episodes;
+  };
+  double toward_hits = 0, still_hits = 0, away_hits = 0;
+  const double toward = mean_team_reward(0.3f, &toward_hits);
+  const double still = mean_team_reward(0.f, &still_hits);
+  const double away = mean_team_reward(-0.3f, &away_hits);
+  EXPECT_GT(toward, still + 300) << toward << " vs " << still;
+  EXPECT_GE(still, away);
+  EXPECT_GT(toward_hits, 3 * still_hits + 1);
+  EXPECT_EQ(away_hits, 0);
+  EXPECT_NEAR(away, -1007.4, 1.0);  // loss + ≈ 150 tick costs, as in a collapsed run
+}
+
 TEST(PerimeterArena, SpawnDensityIsConstantAcrossN) {
   // Points uniform in a disc of radius c·sqrt(N): all inside, half of them within r/√2,
   // so N / (π r²) is the same for every N.

@@ -239,6 +239,19 @@ TEST(Train, BadConfigIsAClearError) {
   EXPECT_THROW(PerimeterPpo p(c), Error);
   EXPECT_THROW(config::FromString<TrainConfig>("[model]\nembedding = \"lstm\"\n"), Error);
   EXPECT_THROW(config::FromString<TrainConfig>("[ppo]\nlearning_rat = 0.1\n"), Error);
+  // A shared trunk with the (default) centralized critic names the key that fixes it.
+  c = TinyConfig("mean");
+  c.model.share_embedding = true;
+  c.ppo.centralized_critic = true;
+  try {
+    PerimeterPpo p(c);
+    ADD_FAILURE() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("set ppo.centralized_critic = false"), std::string::npos)
+        << e.what();
+  }
+  c.ppo.centralized_critic = false;
+  EXPECT_NO_THROW(PerimeterPpo p(c));
 }
 
 // A short seeded run on a tiny 2 v 2 arena must clearly beat random defenders. The arena is

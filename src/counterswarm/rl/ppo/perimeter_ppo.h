@@ -12,10 +12,13 @@
 //    observation of finished episodes and its value is bootstrapped (r_T += γ·V(s_T)).
 //  - Rewards are multiplied by `reward_scale` for learning only (metrics are in env units):
 //    ±100 team events make raw returns ~±100, which would swamp the value loss.
-//  - Optional centralized critic input (MAPPO-style, `centralized_critic`): the critic of
-//    defender i also sees team-level features (CentralizedInput: centroid, live fraction,
-//    attackers' distances to the region). The actor never does: execution stays
-//    decentralized.
+//  - Centralized critic (MAPPO-style, `centralized_critic`, on by default): the critic of
+//    defender i reads a global view (team features from CentralizedInput in place of its
+//    own position, teammates and attackers in region-centred coordinates), which no single
+//    defender can change by moving. The actor never does: execution stays decentralized.
+//  - Advantages are Monte-Carlo by default (gae_lambda = 1, rollouts longer than an
+//    episode): with bootstrapped advantages the policy learned to exploit critic errors and
+//    collapsed into fleeing the attackers (docs/ppo.md, "The flee collapse").
 //  - Determinism: env e of the batch draws from Rng(seed, e); exploration noise and the
 //    minibatch shuffles from Rng(seed, iteration-derived streams); torch runs with a fixed
 //    thread count. Same seed + same thread count → identical rollouts and updates.
@@ -42,30 +45,32 @@ namespace counterswarm::rl::ppo {
 
 /// PPO hyper-parameters ([ppo] section). Defaults and their rationale: docs/ppo.md.
 struct PpoConfig {
-  // Parallel arenas per rollout. 32 arenas × 10 defenders = 320 agents per forward: big
-  // enough to amortise libtorch's per-op overhead, small enough for frequent updates.
-  int num_envs = 32;
-  // Ticks per arena per rollout: E·T = 2048 env steps (20480 agent samples at 10 v 10)
-  // per update, ~200 updates in the 0.4 M-step budget.
-  int rollout_steps = 64;
+  // Parallel arenas per rollout. 16 arenas × 10 defenders = 160 agents per forward.
+  int num_envs = 16;
+  // Ticks per arena per rollout: longer than an episode (≈ 150 ticks at 10 v 10), so most
+  // returns are whole-episode Monte-Carlo returns and only each arena's last, unfinished
+  // episode is bootstrapped from V. E·T = 8192 env steps (≈ 55 episodes) per update, ~49
+  // updates in the 0.4 M-step budget. Short rollouts (64 ticks) bootstrap nearly every
+  // sample and let the policy exploit critic errors: docs/ppo.md, "collapse".
+  int rollout_steps = 512;
   // Passes over the rollout buffer per update.
   int epochs = 4;
-  // Agent samples per minibatch (5 minibatches per epoch at 10 v 10 with the defaults).
+  // Agent samples per minibatch (20 minibatches per epoch at 10 v 10 with the defaults).
   int minibatch_size = 4096;
   double gamma = 0.99;        // discount per tick (horizon ~100 ticks ≈ an approach leg)
-  double gae_lambda = 0.95;   // GAE λ (standard)
+  double gae_lambda = 1.0;    // GAE λ: 1 = Monte-Carlo advantages (RLlib's default; see collapse)
   double clip = 0.2;          // surrogate clip ε (standard)
   double value_clip = 0.0;    // 0 = plain value MSE (value clipping rarely helps; Andrychowicz 2021)
   double value_coef = 0.5;    // weight of the value loss
   double entropy_coef = 0.0;  // entropy bonus (0: Gaussian σ is learned; continuous control)
-  double learning_rate = 5e-4;  // Adam step size
+  double learning_rate = 1e-3;  // Adam step size (5e-4: ablation in docs/reproduction-fig3.2.md)
   bool lr_decay = true;       // linear decay of the step size to 10% over the run
   double adam_eps = 1e-5;     // Adam ε (PPO implementations use 1e-5, not 1e-8)
   double max_grad_norm = 0.5;  // global gradient-norm clip
   bool normalize_advantages = true;  // per minibatch, zero mean / unit std
   double reward_scale = 0.01;  // rewards × this for learning (win/loss ±100 → ±1)
   bool bootstrap_truncated = true;  // bootstrap V(s_T) at the time limit (else terminal)
-  bool centralized_critic = false;  // MAPPO-style critic input (see header)
+  bool centralized_critic = true;   // MAPPO-style global-view critic (see header)
 
   template <class V>
   void Visit(V& v) {
