@@ -231,9 +231,13 @@ TEST(ActorCritic, ShapesInitAndSharing) {
   EXPECT_TRUE(torch::allclose(view.foes.narrow(2, 0, 2),
                               b.foes.narrow(2, 0, 2) + b.self.unsqueeze(1)));
   mc.share_embedding = true;
+  EXPECT_THROW(ActorCritic(mc, Dims(3, 4), 2, 0), Error);  // one trunk cannot be two kinds
+  mc.critic_embedding = "same";
   EXPECT_THROW(ActorCritic(mc, Dims(3, 4), 2, 3), Error);  // shared trunk + global critic
   ActorCritic shared(mc, Dims(3, 4), 2, 0);
-  ActorCritic separate0(ModelConfig{mc.embedding, false, mc.init_log_std, false}, Dims(3, 4), 2, 0);
+  ModelConfig unshared = mc;
+  unshared.share_embedding = false;
+  ActorCritic separate0(unshared, Dims(3, 4), 2, 0);
   int64_t n_sep = 0, n_shared = 0;
   for (const auto& p : separate0->parameters()) n_sep += p.numel();
   for (const auto& p : shared->parameters()) n_shared += p.numel();
@@ -245,6 +249,30 @@ TEST(ActorCritic, ShapesInitAndSharing) {
 
 namespace counterswarm::nn {
 namespace {
+
+TEST(ActorCritic, CriticMayUseAnotherEmbeddingKind) {
+  ModelConfig same;
+  same.embedding = Config("attention");
+  same.critic_embedding = "same";
+  ModelConfig mean_critic = same;
+  mean_critic.critic_embedding = "mean";
+  ActorCritic a(same, Dims(3, 4), 2, 5);
+  ActorCritic b(mean_critic, Dims(3, 4), 2, 5);
+  int64_t na = 0, nb = 0;
+  for (const auto& p : a->parameters()) na += p.numel();
+  for (const auto& p : b->parameters()) nb += p.numel();
+  EXPECT_LT(nb, na);  // mean φ_O, φ_M instead of f_q, f_k, f_v
+  EXPECT_EQ(b->embedding_kind(), "attention");  // the actor keeps its own kind
+  const auto obs = RandomBatch(6, 3, 4, 3);
+  EXPECT_EQ(b->Mean(obs).sizes(), (std::vector<int64_t>{6, 2}));
+  const auto extra = torch::randn({6, 5});
+  EXPECT_EQ(b->Value(obs, extra).sizes(), (std::vector<int64_t>{6}));
+  mean_critic.critic_embedding = "lstm";
+  EXPECT_THROW(mean_critic.Validate(), Error);
+  mean_critic.critic_embedding = "mean";
+  mean_critic.share_embedding = true;
+  EXPECT_THROW(mean_critic.Validate(), Error);  // one trunk cannot be two kinds
+}
 
 TEST(SmallBmm, MatchesTorchBmmInValueAndGradient) {
   torch::manual_seed(4);

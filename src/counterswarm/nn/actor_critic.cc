@@ -9,6 +9,15 @@ namespace counterswarm::nn {
 
 void ModelConfig::Validate() const {
   embedding.Validate();
+  ThrowUnless(critic_embedding == "same" || critic_embedding == "concat" ||
+                  critic_embedding == "mean" || critic_embedding == "attention",
+              "model.critic_embedding must be one of same, concat, mean, attention; got '{}'",
+              critic_embedding);
+  ThrowUnless(!share_embedding || critic_embedding == "same" ||
+                  critic_embedding == embedding.kind,
+              "model.share_embedding = true needs model.critic_embedding = \"same\" (one trunk "
+              "for actor and critic); got '{}'",
+              critic_embedding);
   ThrowUnless(std::isfinite(init_log_std) && init_log_std > -5 && init_log_std < 2,
               "model.init_log_std must be in (-5, 2), got {}", init_log_std);
 }
@@ -31,8 +40,9 @@ ActorCriticImpl::ActorCriticImpl(const ModelConfig& config, const SetDims& dims,
     // region-centred coordinates (see CriticView).
     SetDims cdims = dims;
     if (critic_extra_dim > 0) cdims.self_dim = critic_extra_dim;
-    critic_embedding_ =
-        register_module("critic_embedding", MakeEmbedding(config.embedding, cdims));
+    EmbeddingConfig critic = config.embedding;
+    if (config.critic_embedding != "same") critic.kind = config.critic_embedding;
+    critic_embedding_ = register_module("critic_embedding", MakeEmbedding(critic, cdims));
   }
   mu_head_ = register_module("mu_head",
                              torch::nn::Linear(actor_embedding_->output_dim(), action_dim));

@@ -7,7 +7,8 @@
 //           no tanh Jacobian is needed. Deterministic execution uses μ.
 //   critic: Embedding_V(obs) [⊕ global features] → Linear → V (B).
 //
-// `share_embedding` = false (default) gives the critic its own embedding: the value targets
+// `share_embedding` = false (default) gives the critic its own embedding (of kind
+// `critic_embedding`: mean by default, whatever the actor's kind): the value targets
 // (returns of ±100-scale team events) and the policy gradient then do not fight over one
 // trunk, at the cost of a second embedding forward. `true` shares one embedding (cheaper).
 // `critic_extra_dim` > 0 appends centralized (MAPPO-style) inputs to the critic only; the
@@ -30,6 +31,12 @@ struct ModelConfig {
   EmbeddingConfig embedding;
   // Separate critic embedding (false: shared trunk, see header).
   bool share_embedding = false;
+  // Kind of the critic's embedding: "same" (the actor's kind) or concat | mean | attention.
+  // The critic only shapes training (execution uses the actor alone), so it may differ
+  // from the actor's. Default "mean": a permutation-invariant critic of the global view
+  // for every actor, ~2.5x cheaper than an attention critic, and the attention actor
+  // learned better with it (docs/reproduction-fig3.2.md, critic ablation).
+  std::string critic_embedding = "mean";
   // Initial log σ of the Gaussian policy. −0.5 → σ ≈ 0.6 of the unit action: enough
   // exploration while most samples stay inside the |a| ≤ 1 disc the env does not clip.
   double init_log_std = -0.5;
@@ -44,6 +51,7 @@ struct ModelConfig {
   void Visit(V& v) {
     embedding.Visit(v);
     v("share_embedding", share_embedding);
+    v("critic_embedding", critic_embedding);
     v("init_log_std", init_log_std);
     v("bound_mean", bound_mean);
   }

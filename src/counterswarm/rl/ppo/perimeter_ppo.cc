@@ -443,10 +443,14 @@ CheckpointInfo ReadInfo(torch::serialize::InputArchive& ar, const std::string& w
 // The architecture keys that must match for parameters to load.
 std::string ArchitectureOf(const nn::ModelConfig& m, bool centralized) {
   const auto& e = m.embedding;
+  // The critic's effective kind, named only when it differs from the actor's ("same" and
+  // the actor's own kind build the same network).
+  const std::string critic = m.critic_embedding == "same" ? e.kind : m.critic_embedding;
   return fmt::format("hidden={} hidden_layers={} set_dim={} phi_layers={} activation={} "
-                     "share_embedding={} centralized_critic={}{}",
+                     "share_embedding={} centralized_critic={}{}{}",
                      e.hidden, e.hidden_layers, e.set_dim, e.phi_layers, e.activation,
-                     m.share_embedding, centralized, m.bound_mean ? " bound_mean" : "");
+                     m.share_embedding, centralized, m.bound_mean ? " bound_mean" : "",
+                     critic == e.kind ? "" : " critic_embedding=" + critic);
 }
 
 }  // namespace
