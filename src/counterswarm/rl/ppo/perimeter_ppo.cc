@@ -530,13 +530,24 @@ std::pair<nn::ActorCritic, TrainConfig> LoadPolicyCheckpoint(const std::filesyst
   LoadArchive(&ar, bytes, path.string());
   const CheckpointInfo info = ReadInfo(ar, path.string());
   TrainConfig config = config::FromString<TrainConfig>(info.config_toml, path.string());
+  // Checkpoints written before model.critic_embedding existed had a critic of the actor's
+  // kind; their stored config lacks the key, whose default is now "mean".
+  if (info.config_toml.find("critic_embedding") == std::string::npos) {
+    config.model.critic_embedding = "same";
+  }
   const auto spec = ep::MakeSpec(config.env);
   const int extra = config.ppo.centralized_critic ? CentralizedDim(spec) : 0;
   nn::ActorCritic model(config.model, DimsOf(spec), spec.action_dim, extra);
   model->set_relative_obs(!config.env.observation.absolute);
-  torch::serialize::InputArchive model_ar;
-  ar.read("model", model_ar);
-  model->load(model_ar);
+  try {
+    torch::serialize::InputArchive model_ar;
+    ar.read("model", model_ar);
+    model->load(model_ar);
+  } catch (const c10::Error& e) {
+    throw Error(fmt::format("{}: the stored parameters do not match the network its config "
+                            "describes (torch: {})",
+                            path.string(), e.what_without_backtrace()));
+  }
   model->eval();
   return {model, config};
 }
