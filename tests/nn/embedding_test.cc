@@ -15,6 +15,12 @@ namespace {
 
 SetDims Dims(int mates, int foes) { return {2, mates, 2, foes, 3}; }
 
+int64_t ParameterCount(const ActorCritic& ac) {
+  int64_t n = 0;
+  for (const auto& p : ac->parameters()) n += p.numel();
+  return n;
+}
+
 EmbeddingConfig Config(const std::string& kind) {
   EmbeddingConfig c;
   c.kind = kind;
@@ -238,10 +244,7 @@ TEST(ActorCritic, ShapesInitAndSharing) {
   ModelConfig unshared = mc;
   unshared.share_embedding = false;
   ActorCritic separate0(unshared, Dims(3, 4), 2, 0);
-  int64_t n_sep = 0, n_shared = 0;
-  for (const auto& p : separate0->parameters()) n_sep += p.numel();
-  for (const auto& p : shared->parameters()) n_shared += p.numel();
-  EXPECT_LT(n_shared, n_sep);
+  EXPECT_LT(ParameterCount(shared), ParameterCount(separate0));
 }
 
 }  // namespace
@@ -258,10 +261,7 @@ TEST(ActorCritic, CriticMayUseAnotherEmbeddingKind) {
   mean_critic.critic_embedding = "mean";
   ActorCritic a(same, Dims(3, 4), 2, 5);
   ActorCritic b(mean_critic, Dims(3, 4), 2, 5);
-  int64_t na = 0, nb = 0;
-  for (const auto& p : a->parameters()) na += p.numel();
-  for (const auto& p : b->parameters()) nb += p.numel();
-  EXPECT_LT(nb, na);  // mean φ_O, φ_M instead of f_q, f_k, f_v
+  EXPECT_LT(ParameterCount(b), ParameterCount(a));  // mean φ_O, φ_M instead of f_q, f_k, f_v
   EXPECT_EQ(b->embedding_kind(), "attention");  // the actor keeps its own kind
   const auto obs = RandomBatch(6, 3, 4, 3);
   EXPECT_EQ(b->Mean(obs).sizes(), (std::vector<int64_t>{6, 2}));
