@@ -38,7 +38,7 @@ add_compile_definitions(
   COUNTERSWARM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Layers, bottom to top (DESIGN.md §2). A module may link only modules listed before it.
-foreach(module common math io physics control world comms env baselines)
+foreach(module common math io physics control world comms env baselines eval)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/counterswarm/${module}/CMakeLists.txt)
     add_subdirectory(src/counterswarm/${module})
   endif()

@@ -1,7 +1,7 @@
 // `counterswarm bench perimeter`: perimeter-arena throughput (issue 3, docs/perimeter.md).
 //
-// Each benchmark steps a PerimeterBatch of E envs with fixed pseudo-random actions (auto-
-// reset included, observations written every step) and reports:
+// Each benchmark steps a batch of E perimeter envs (env::BatchedEnv) with fixed pseudo-random
+// actions (auto-reset included, observations written every step) and reports:
 //   agent_steps/s : defender-steps per second (one defender observing, acting and being
 //                   rewarded once = one agent-step; what a learner consumes),
 //   all_agents/s  : (defenders + attackers) simulated per second,
@@ -16,13 +16,12 @@
 #include "bench_registry.h"
 #include "counterswarm/common/rng.h"
 #include "counterswarm/common/thread_pool.h"
-#include "counterswarm/env/perimeter/perimeter_batch.h"
+#include "counterswarm/env/core/batch_buffers.h"
+#include "counterswarm/env/perimeter/perimeter_env.h"
 
 namespace counterswarm::bench {
 namespace {
 
-using env::perimeter::PerimeterBatch;
-using env::perimeter::PerimeterBuffers;
 using env::perimeter::PerimeterConfig;
 
 struct Case {
@@ -41,14 +40,11 @@ void BM_PerimeterBatch(benchmark::State& state, Case c) {
   cfg.observation.max_foes = c.k;
   std::unique_ptr<ThreadPool> pool;
   if (c.threads > 1) pool = std::make_unique<ThreadPool>(c.threads);
-  PerimeterBatch batch(cfg, c.envs, 1, pool.get());
-  const auto& s = batch.spec();
+  env::BatchedEnv batch = env::perimeter::MakePerimeterBatch(cfg, c.envs, 1, pool.get());
+  const auto s = env::perimeter::MakeSpec(cfg);
   const size_t E = c.envs, D = s.num_defenders;
-  std::vector<float> self(E * D * 2), mates(E * D * s.max_mates * 2), mm(E * D * s.max_mates),
-      foes(E * D * s.max_foes * 3), fm(E * D * s.max_foes), reward(E * D);
-  std::vector<uint8_t> term(E), trunc(E);
-  PerimeterBuffers out{self.data(), mates.data(), mm.data(),  foes.data(),
-                       fm.data(),   reward.data(), term.data(), trunc.data()};
+  env::BatchStorage storage(batch.spec(), c.envs, false);
+  const env::BatchBuffers& out = storage.buffers();
   batch.Reset(out);
   // 16 action frames cycled: mostly outward, like defenders heading to meet the swarm.
   Rng rng(7);
@@ -57,8 +53,8 @@ void BM_PerimeterBatch(benchmark::State& state, Case c) {
     for (auto& x : a) x = static_cast<float>(rng.Uniform(-1.0, 1.0));
   size_t t = 0;
   for (auto _ : state) {
-    batch.Step(actions[t++ & 15].data(), out);
-    benchmark::DoNotOptimize(reward.data());
+    batch.Step(actions[t++ & 15], out);
+    benchmark::DoNotOptimize(out.reward.data());
     benchmark::ClobberMemory();
   }
   const double steps = static_cast<double>(state.iterations()) * E;

@@ -8,6 +8,8 @@
 // Callbacks report bad input by throwing counterswarm::Error; main prints it and exits 2.
 #pragma once
 
+#include <charconv>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -42,5 +44,22 @@ struct ConfigOptions {
   std::vector<std::string> overrides;
 };
 void AddConfigOptions(CLI::App& cmd, ConfigOptions* options);
+
+/// A whole number in [lo, hi], checked on the text: CLI11 alone wraps "-1" into a huge
+/// unsigned seed and clamps "99999999999999999999" to INT64_MAX without a word.
+inline CLI::Validator IntegerIn(int64_t lo, int64_t hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) -> std::string {
+        int64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto [p, ec] = std::from_chars(text.data(), end, v);
+        if (ec != std::errc() || p != end || v < lo || v > hi) {
+          return "must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                 "], got '" + text + "'";
+        }
+        return "";
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
 
 }  // namespace counterswarm::app

@@ -53,7 +53,7 @@ void RunBaselines(const BaselinesOptions& o) {
     if (!o.replay_dir.empty()) {
       std::filesystem::create_directories(o.replay_dir);
       const auto path = std::filesystem::path(o.replay_dir) / ("perimeter-" + b + ".json");
-      const EpisodeStats s =
+      const env::EpisodeStats s =
           RecordPerimeterReplay(cfg, o.seed, baselines::MakeBaselinePolicy(b, o.seed), path);
       std::printf("  replay %s (%s, %d ticks)\n", path.string().c_str(),
                   s.win ? "win" : (s.loss ? "loss" : "truncated"), s.length);

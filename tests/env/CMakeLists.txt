@@ -1,4 +1,4 @@
-foreach(sub core formation perimeter dogfight)
+foreach(sub core formation perimeter dogfight flight)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

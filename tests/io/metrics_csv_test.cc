@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/io/atomic_file.h"
 #include "test_dir.h"
 
 namespace counterswarm::io {
@@ -28,6 +29,56 @@ TEST(MetricsCsv, WriteReadAndAppend) {
     MetricsCsv csv(path, {"other"}, /*append=*/true);  // header differs: restart
   }
   EXPECT_TRUE(ReadMetricsCsv(path).rows.empty());
+}
+
+}  // namespace
+}  // namespace counterswarm::io
+
+namespace counterswarm::io {
+namespace {
+
+TEST(MetricsRow, FilledByNameAndRefusedWhenIncomplete) {
+  MetricsRow row({"env_steps", "reward", "wall_s"});
+  row.Set("wall_s", 2.5);
+  row.Set("env_steps", 4096);
+  try {
+    row.values();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'reward' was never set"), std::string::npos);
+  }
+  row.Set("reward", -3);
+  EXPECT_EQ(row.values(), (std::vector<double>{4096, -3, 2.5}));
+  EXPECT_THROW(row.Set("rewrad", 1), Error);
+  row.Clear();
+  EXPECT_THROW(row.values(), Error);
+  EXPECT_EQ(FormatMetricsLine({4096, -3, 2.5}), "4096,-3,2.5");
+}
+
+TEST(MetricsCsv, KeepRowsBelowDropsLaterRowsAndKeepsLinesExactly) {
+  testing::TempDir dir;
+  const auto path = dir.path() / "metrics.csv";
+  {
+    MetricsCsv csv(path, {"env_steps", "reward"});
+    MetricsRow row(csv.columns());
+    for (int k = 1; k <= 4; ++k) {
+      row.Set("env_steps", 100 * k);
+      row.Set("reward", 0.123456789 * k);
+      csv.Write(row);
+    }
+    MetricsRow other({"reward", "env_steps"});
+    other.Set("reward", 1);
+    other.Set("env_steps", 1);
+    EXPECT_THROW(csv.Write(other), Error);  // same names, other order
+  }
+  KeepRowsBelow(path, "env_steps", 300);
+  EXPECT_EQ(ReadFile(path), "env_steps,reward\n100,0.123457\n200,0.246914\n");
+  {
+    MetricsCsv csv(path, {"env_steps", "reward"}, /*append=*/true);
+    csv.WriteLine("300,9");
+  }
+  EXPECT_EQ(ReadMetricsCsv(path).rows.size(), 3u);
+  EXPECT_THROW(KeepRowsBelow(path, "steps", 1), Error);
 }
 
 }  // namespace

@@ -121,6 +121,48 @@ TEST(World, DroneCommandedIntoABoxReportsACrash) {
   EXPECT_FALSE(w.Sense(0).crashed);
 }
 
+TEST(World, SetDroneStateTeleportsIntoAGivenStateAndClearsTheCrash) {
+  World w = HoverWorld(EmptyScene(), {{0, 0, 3}});
+  w.SetMotors(0, 0, 0, 0, 0);
+  w.Step(100);  // falls and crashes
+  ASSERT_TRUE(w.Sense(0).crashed);
+  physics::QuadrotorState s = physics::HoveringState(w.airframe(0), {1, 2, 4}, 0.0);
+  s.v_WB = {0.5, -0.25, 0.1};
+  s.w_WB_B = {0.1, -0.2, 0.3};
+  s.q_WB = Eigen::Quaterniond(2, 0, 0, 0.2);  // not unit: renormalised
+  s.crashed = true;  // cleared
+  s.time_s = 123.0;  // ignored: the drone keeps its clock
+  const double t = w.state(0).time_s;
+  w.SetDroneState(0, s);
+  const physics::QuadrotorState& x = w.state(0);
+  EXPECT_EQ(x.p_WB, s.p_WB);
+  EXPECT_EQ(x.v_WB, s.v_WB);
+  EXPECT_EQ(x.w_WB_B, s.w_WB_B);
+  EXPECT_NEAR(x.q_WB.norm(), 1.0, 1e-15);
+  EXPECT_TRUE(x.q_WB.isApprox(Eigen::Quaterniond(2, 0, 0, 0.2).normalized()));
+  EXPECT_FALSE(x.crashed);
+  EXPECT_FALSE(w.Sense(0).collision.has_collided);
+  EXPECT_EQ(x.time_s, t);
+  EXPECT_EQ(w.command(0).mode, control::Mode::kHover);
+  // The velocity is real: one open-loop tick at the hover signal moves along it.
+  w.SetMotors(0, s.motor[0], s.motor[1], s.motor[2], s.motor[3]);
+  w.Step(1);
+  EXPECT_NEAR(w.state(0).p_WB.x(), 1.0 + 0.5 * w.tick_s(), 1e-3);
+  EXPECT_NEAR(w.state(0).p_WB.y(), 2.0 - 0.25 * w.tick_s(), 1e-3);
+  // Bad states are refused and leave the drone alone.
+  physics::QuadrotorState bad = s;
+  bad.v_WB.x() = NAN;
+  EXPECT_THROW(w.SetDroneState(0, bad), Error);
+  bad = s;
+  bad.motor[2] = 1.5;
+  EXPECT_THROW(w.SetDroneState(0, bad), Error);
+  bad = s;
+  bad.q_WB = Eigen::Quaterniond(0, 0, 0, 0);
+  EXPECT_THROW(w.SetDroneState(0, bad), Error);
+  EXPECT_THROW(w.SetDroneState(5, s), Error);
+  EXPECT_NEAR(w.state(0).p_WB.x(), 1.0 + 0.5 * w.tick_s(), 1e-3);
+}
+
 TEST(World, DronesFlyingIntoEachOtherReportCrashesOnce) {
   World w = HoverWorld(EmptyScene(), {{0, 0, 3}, {4, 0, 3}, {0, 20, 3}});
   w.MoveTo(0, {4, 0, 3}, 2.0);

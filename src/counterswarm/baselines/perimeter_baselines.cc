@@ -198,7 +198,7 @@ EvalResult EvaluatePolicy(const PerimeterConfig& config, int episodes, uint64_t 
     while (!arena.done()) {
       std::fill(actions.begin(), actions.end(), 0.f);
       policy(arena, actions.data());
-      s = arena.Step(actions.data());
+      s = arena.Step(actions);
     }
     const double tr = arena.episode_team_reward();
     sum += tr;

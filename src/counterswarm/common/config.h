@@ -13,7 +13,8 @@
 //
 // Supported field types: bool, int, int64_t, uint64_t, double, float, std::string,
 // std::vector<double|int|std::string>, std::array<double, N>; nested structs via
-// v.Section(key, sub) and arrays of tables via v.List(key, std::vector<Sub>&).
+// v.Section(key, sub), arrays of tables via v.List(key, std::vector<Sub>&), and opaque
+// sub-tables validated by their owner via v.Table(key, toml::table&).
 #pragma once
 
 #include <array>
@@ -67,6 +68,15 @@ class Reader {
     reader.Finish();
   }
 
+  /// An opaque sub-table, copied as is (its owner validates it, e.g. an env's config read
+  /// through the env registry).
+  void Table(std::string_view key, toml::table& out) {
+    const toml::node* node = Claim(key);
+    if (!node) return;
+    const toml::table* t = node->as_table();
+    ThrowUnless(t != nullptr, "{}key '{}' must be a table", Where(source_, node), Full(key));
+    out = *t;
+  }
   template <typename S>
   void List(std::string_view key, std::vector<S>& items) {
     const toml::node* node = Claim(key);
@@ -157,6 +167,7 @@ class Writer {
     table_->insert_or_assign(key, std::move(t));
   }
 
+  void Table(std::string_view key, const toml::table& t) { table_->insert_or_assign(key, t); }
   template <typename S>
   void List(std::string_view key, const std::vector<S>& items) {
     toml::array arr;

@@ -1,5 +1,5 @@
 cs_library(NAME io
-  SOURCES atomic_file.cc metrics_csv.cc run_dir.cc replay.cc svg_plot.cc
+  SOURCES atomic_file.cc checkpoint.cc metrics_csv.cc run_dir.cc replay.cc svg_plot.cc
   DEPS cs_common nlohmann_json::nlohmann_json)
 # The commit a binary was built from, recorded in meta.json (configure-time; "unknown" outside git).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}

@@ -1,11 +1,13 @@
 #include "counterswarm/io/metrics_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include <fmt/format.h>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/io/atomic_file.h"
 
 namespace counterswarm::io {
 
@@ -45,9 +47,44 @@ MetricsCsv::MetricsCsv(const std::filesystem::path& path, std::vector<std::strin
   if (!keep) out_ << JoinCsv(columns_) << "\n" << std::flush;
 }
 
+MetricsRow::MetricsRow(std::vector<std::string> columns)
+    : columns_(std::move(columns)), values_(columns_.size(), 0.0), set_(columns_.size(), 0) {}
+
+void MetricsRow::Set(std::string_view column, double value) {
+  for (size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i] == column) {
+      values_[i] = value;
+      set_[i] = 1;
+      return;
+    }
+  }
+  throw Error(fmt::format("metrics row has no column '{}' (columns: {})", column,
+                          JoinCsv(columns_)));
+}
+
+const std::vector<double>& MetricsRow::values() const {
+  for (size_t i = 0; i < columns_.size(); ++i)
+    ThrowUnless(set_[i] != 0, "metrics column '{}' was never set for this row", columns_[i]);
+  return values_;
+}
+
+void MetricsRow::Clear() { std::fill(set_.begin(), set_.end(), 0); }
+
+void MetricsCsv::Write(const MetricsRow& row) {
+  ThrowUnless(row.columns() == columns_, "metrics row columns ({}) differ from the file's ({})",
+              JoinCsv(row.columns()), JoinCsv(columns_));
+  Write(row.values());
+}
+
+void MetricsCsv::WriteLine(const std::string& line) { out_ << line << "\n" << std::flush; }
+
 void MetricsCsv::Write(const std::vector<double>& values) {
   ThrowUnless(values.size() == columns_.size(), "metrics row has {} values, expected {} ({})",
               values.size(), columns_.size(), JoinCsv(columns_));
+  out_ << FormatMetricsLine(values) << "\n" << std::flush;
+}
+
+std::string FormatMetricsLine(const std::vector<double>& values) {
   std::string line;
   for (size_t i = 0; i < values.size(); ++i) {
     if (i) line += ',';
@@ -58,7 +95,7 @@ void MetricsCsv::Write(const std::vector<double>& values) {
       line += fmt::format("{:.6g}", v);
     }
   }
-  out_ << line << "\n" << std::flush;
+  return line;
 }
 
 size_t MetricsTable::Column(const std::string& name) const {
@@ -94,6 +131,21 @@ MetricsTable ReadMetricsCsv(const std::filesystem::path& path) {
     table.rows.push_back(std::move(row));
   }
   return table;
+}
+
+void KeepRowsBelow(const std::filesystem::path& path, const std::string& column, double limit) {
+  const MetricsTable table = ReadMetricsCsv(path);
+  const size_t c = table.Column(column);
+  std::ifstream in(path);
+  std::string line, out;
+  std::getline(in, line);
+  out = line + "\n";
+  size_t row = 0;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (table.rows[row++][c] < limit) out += line + "\n";
+  }
+  AtomicWriteFile(path, out);
 }
 
 }  // namespace counterswarm::io

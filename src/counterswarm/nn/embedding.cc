@@ -160,9 +160,11 @@ torch::Tensor ConcatEmbeddingImpl::forward(const SetBatch& b) {
               "to change the swarm size",
               dims_.max_mates, dims_.max_foes, dims_.max_mates + 1, dims_.max_foes, mates, foes);
   const int64_t n = b.batch_size();
+  // An env without sets (a single drone): concat is an MLP on the flat observation.
+  if (mates == 0 && foes == 0) return mlp_->forward(b.self);
   // Padding rows are zeroed so the network sees a fixed value for absent entries.
-  auto m = (b.mates * b.mate_mask.unsqueeze(-1)).reshape({n, -1});
-  auto o = (b.foes * b.foe_mask.unsqueeze(-1)).reshape({n, -1});
+  auto m = (b.mates * b.mate_mask.unsqueeze(-1)).reshape({n, mates * b.mates.size(2)});
+  auto o = (b.foes * b.foe_mask.unsqueeze(-1)).reshape({n, foes * b.foes.size(2)});
   return mlp_->forward(torch::cat({b.self, m, o}, 1));
 }
 
@@ -236,8 +238,10 @@ torch::Tensor AttentionEmbeddingImpl::forward(const SetBatch& b) {
 
 Embedding MakeEmbedding(const EmbeddingConfig& config, const SetDims& dims) {
   config.Validate();
+  // Mean and attention pool over the opponents' set; concat also runs without sets.
+  const int min_foes = config.kind == "concat" ? 0 : 1;
   ThrowUnless(dims.self_dim >= 1 && dims.mate_dim >= 1 && dims.foe_dim >= 1 &&
-                  dims.max_mates >= 0 && dims.max_foes >= 1,
+                  dims.max_mates >= 0 && dims.max_foes >= min_foes,
               "embedding dims must be positive: self_dim {}, mate_dim {}, foe_dim {}, "
               "max_mates {}, max_foes {}",
               dims.self_dim, dims.mate_dim, dims.foe_dim, dims.max_mates, dims.max_foes);

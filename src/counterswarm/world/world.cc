@@ -297,6 +297,28 @@ void World::PlaceDrone(int drone, const Eigen::Vector3d& p_W, double yaw_rad, bo
   collisions_[drone] = CollisionInfo{};
 }
 
+void World::SetDroneState(int drone, const physics::QuadrotorState& state) {
+  Check(drone);
+  ThrowUnless(state.p_WB.allFinite() && state.v_WB.allFinite() && state.w_WB_B.allFinite() &&
+                  state.q_WB.coeffs().allFinite() && state.q_WB.norm() > 1e-9,
+              "SetDroneState: non-finite state or zero quaternion");
+  for (int r = 0; r < physics::kNumRotors; ++r) {
+    ThrowUnless(state.motor[r] >= 0 && state.motor[r] <= 1,
+                "SetDroneState: motor output {} must be in [0, 1], got {}", r, state.motor[r]);
+  }
+  const double t = states_[drone].time_s;
+  states_[drone] = state;
+  states_[drone].q_WB.normalize();
+  states_[drone].crashed = false;
+  states_[drone].invalid = false;
+  states_[drone].time_s = t;
+  control::ResetCascade(&cascades_[drone]);
+  commands_[drone] = control::Command::Hover();
+  commands_[drone].seq = ++seqs_[drone];
+  touching_[drone] = 0;
+  collisions_[drone] = CollisionInfo{};
+}
+
 namespace {
 
 double DistanceToBox(const physics::Box& b, const Eigen::Vector3d& p) {

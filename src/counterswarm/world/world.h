@@ -184,6 +184,13 @@ class World {
   /// Teleports a drone: resting on the surface below (x, y) if `airborne` is false, else
   /// hovering at p_W; heading yaw_rad. Clears its crash flag, cascade and command (hover).
   void PlaceDrone(int drone, const Eigen::Vector3d& p_W, double yaw_rad, bool airborne);
+  /// Teleports a drone into an arbitrary state (pose, velocity, attitude, body rates, motor
+  /// outputs, landed flag), e.g. an RL env's random start: the state is taken as given
+  /// except that q_WB is renormalised, the crashed/invalid flags are cleared and the
+  /// drone's time_s is kept. Like PlaceDrone it clears the cascade, the command (hover) and
+  /// the collision info. Throws Error on non-finite fields, a zero quaternion or motor
+  /// outputs outside [0, 1]. Allocates nothing.
+  void SetDroneState(int drone, const physics::QuadrotorState& state);
   /// Places drones `drone_ids` (all drones when empty) at uniform random poses: drone k of
   /// the list in regions[k % regions.size()], at least min_separation_m from every drone
   /// placed before it and clear of boxes. Throws Error when a drone cannot be placed.

@@ -27,7 +27,7 @@ struct Scripted {
     for (int i = 0; i < c.num_defenders; ++i) arena.SetDefender(i, -50.f, 10.f * i);
     for (int j = 0; j < c.num_attackers; ++j) arena.SetAttacker(j, 60.f, 10.f * j);
   }
-  StepResult Step() { return arena.Step(zeros.data()); }
+  StepResult Step() { return arena.Step(zeros); }
   PerimeterArena arena;
   std::vector<float> zeros;
 };
@@ -209,7 +209,7 @@ TEST(PerimeterArena, ActionsAreClippedToMaxSpeed) {
   Scripted s(Small(3, 1));
   const float step = static_cast<float>(s.arena.config().StepLength());
   std::vector<float> a = {3.f, 4.f, 0.5f, 0.f, -0.6f, 0.8f};
-  s.arena.Step(a.data());
+  s.arena.Step(a);
   EXPECT_NEAR(s.arena.defender_x()[0], -50.f + 0.6f * step, 1e-5);
   EXPECT_NEAR(s.arena.defender_y()[0], 0.8f * step, 1e-5);
   EXPECT_NEAR(s.arena.defender_x()[1], -50.f + 0.5f * step, 1e-5);
@@ -221,7 +221,7 @@ TEST(PerimeterArena, HugeFiniteActionsKeepTheirDirection) {
   Scripted s(Small(1, 1));
   const float step = static_cast<float>(s.arena.config().StepLength());
   std::vector<float> a = {3e30f, -4e30f};
-  s.arena.Step(a.data());
+  s.arena.Step(a);
   EXPECT_NEAR(s.arena.defender_x()[0], -50.f + 0.6f * step, 1e-5);
   EXPECT_NEAR(s.arena.defender_y()[0], -0.8f * step, 1e-5);
   EXPECT_EQ(s.arena.sanitized_actions(), 0);
@@ -230,7 +230,7 @@ TEST(PerimeterArena, HugeFiniteActionsKeepTheirDirection) {
 TEST(PerimeterArena, NonFiniteActionsAreZeroAndCounted) {
   Scripted s(Small(3, 1));
   std::vector<float> a = {NAN, 1.f, 1.f, INFINITY, 1.f, 0.f};
-  s.arena.Step(a.data());
+  s.arena.Step(a);
   EXPECT_EQ(s.arena.sanitized_actions(), 2);
   EXPECT_FLOAT_EQ(s.arena.defender_x()[0], -50.f);
   EXPECT_FLOAT_EQ(s.arena.defender_y()[0], 0.f);
@@ -238,7 +238,7 @@ TEST(PerimeterArena, NonFiniteActionsAreZeroAndCounted) {
   EXPECT_GT(s.arena.defender_x()[2], -50.f);
   for (float x : s.arena.defender_x()) EXPECT_TRUE(std::isfinite(x));
   std::vector<float> obs_self(6), mates(3 * 2 * 2), mm(3 * 2), foes(3 * 3), fm(3);
-  s.arena.WriteObservation({obs_self.data(), mates.data(), mm.data(), foes.data(), fm.data()});
+  s.arena.WriteObservation({obs_self, mates, mm, foes, fm});
   for (float x : obs_self) EXPECT_TRUE(std::isfinite(x));
 }
 
@@ -267,7 +267,7 @@ TEST(PerimeterArena, DriftingTowardTheAttackersPaysAndFleeingDoesNot) {
       while (!arena.done()) {
         for (auto& a : actions) a = static_cast<float>(0.6 * noise.Normal());
         for (int i = 0; i < c.num_defenders; ++i) actions[2 * i] += bias;
-        hits += arena.Step(actions.data()).interdictions;
+        hits += arena.Step(actions).interdictions;
       }
       team += arena.episode_team_reward();
     }
@@ -348,7 +348,7 @@ TEST(PerimeterArena, SpreadAttackersFanOutWithinTheAngle) {
   arena.SetDefender(0, -100.f, 0.f);
   // Run until every attacker is within 1.2 waypoint radii; check arrival angles.
   const double wr = c.attackers.spread_waypoint_factor * c.region_radius_m;
-  for (int k = 0; k < 160 && !arena.done(); ++k) arena.Step(zeros.data());
+  for (int k = 0; k < 160 && !arena.done(); ++k) arena.Step(zeros);
   double lo = 10, hi = -10;
   for (int j = 0; j < c.num_attackers; ++j) {
     const double r = std::hypot(arena.attacker_x()[j], arena.attacker_y()[j]);
@@ -380,18 +380,46 @@ TEST(PerimeterArena, SwerveAttackersTurnAwayFromANearDefender) {
 
 // --- observations ---
 
+// Buffers sized from the spec (mate_dim included: 3 with observation.mate_memory).
 struct Obs {
   explicit Obs(const PerimeterSpec& s)
-      : self(s.num_defenders * 2),
-        mates(s.num_defenders * s.max_mates * 2),
+      : self(s.num_defenders * s.self_dim),
+        mates(s.num_defenders * s.max_mates * s.mate_dim),
         mate_mask(s.num_defenders * s.max_mates),
-        foes(s.num_defenders * s.max_foes * 3),
+        foes(s.num_defenders * s.max_foes * s.foe_dim),
         foe_mask(s.num_defenders * s.max_foes) {}
-  PerimeterObsView view() {
-    return {self.data(), mates.data(), mate_mask.data(), foes.data(), foe_mask.data()};
-  }
+  PerimeterObsView view() { return {self, mates, mate_mask, foes, foe_mask}; }
   std::vector<float> self, mates, mate_mask, foes, foe_mask;
 };
+
+TEST(PerimeterObservation, AViewThatDoesNotFitTheSpecIsRefused) {
+  // The mistake of issue 16: a mate buffer of 2 numbers per mate while mate_dim is 3.
+  PerimeterConfig c = Small(3, 2);
+  c.observation.radio_mates = true;
+  c.observation.mate_memory = true;
+  PerimeterArena a(c);
+  Rng rng(1);
+  a.Reset(rng);
+  ASSERT_EQ(a.spec().mate_dim, 3);
+  Obs o(a.spec());
+  std::vector<float> short_mates(3 * a.spec().max_mates * 2);
+  PerimeterObsView v = o.view();
+  v.mates = short_mates;
+  try {
+    a.WriteObservation(v);
+    FAIL() << "a too-small mates view was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'mates' holds 12 floats, the arena writes 18"),
+              std::string::npos)
+        << e.what();
+  }
+  v = o.view();
+  v.foe_mask = v.foe_mask.subspan(1);
+  EXPECT_THROW(a.WriteObservation(v), Error);
+  EXPECT_NO_THROW(a.WriteObservation(o.view()));
+  std::vector<float> few(3);
+  EXPECT_THROW(a.Step(few), Error);
+}
 
 TEST(PerimeterObservation, IndexOrderLayoutAt3v2) {
   PerimeterConfig c = Small(3, 2);
@@ -542,7 +570,7 @@ TEST(PerimeterArena, LargeSwarmGridPathMatchesSmallRules) {
   std::vector<float> ax(arena.attacker_x().begin(), arena.attacker_x().end());
   std::vector<float> ay(arena.attacker_y().begin(), arena.attacker_y().end());
   std::vector<float> zeros(400, 0.f);
-  const StepResult r = arena.Step(zeros.data());
+  const StepResult r = arena.Step(zeros);
   EXPECT_GT(r.interdictions, 10);
   const float r2 = 0.25f;
   std::vector<int> used(200, 0);
@@ -572,9 +600,9 @@ TEST(PerimeterArena, ResetIsDeterministicAndHashChanges) {
   b.Reset(r2);
   EXPECT_EQ(a.StateHash(), b.StateHash());
   std::vector<float> zeros(20, 0.f);
-  a.Step(zeros.data());
+  a.Step(zeros);
   EXPECT_NE(a.StateHash(), b.StateHash());
-  b.Step(zeros.data());
+  b.Step(zeros);
   EXPECT_EQ(a.StateHash(), b.StateHash());
 }
 
@@ -598,8 +626,8 @@ TEST(PerimeterRadio, FullRadioEqualsIdealKnowledge) {
     EXPECT_EQ(oa.mate_mask, ob.mate_mask);
     EXPECT_EQ(oa.foes, ob.foes);
     for (auto& x : act) x = static_cast<float>(pol.Uniform(-1, 1));
-    a.Step(act.data());
-    b.Step(act.data());
+    a.Step(act);
+    b.Step(act);
   }
   EXPECT_EQ(a.defender_x()[0], b.defender_x()[0]);  // spawns unchanged by the radio
   EXPECT_GT(b.episode_messages(), 0);
@@ -616,7 +644,7 @@ TEST(PerimeterRadio, DiskRadioHearsOnlyWithinRange) {
   const float px[5] = {0, 2, 4, 10, 12.5f};
   for (int i = 0; i < 5; ++i) a.SetDefender(i, px[i], 0.f);
   std::vector<float> zeros(10, 0.f);
-  a.Step(zeros.data());  // the round after the set-up
+  a.Step(zeros);  // the round after the set-up
   Obs o(a.spec());
   a.WriteObservation(o.view());
   for (int i = 0; i < 5; ++i) {
@@ -644,7 +672,7 @@ TEST(PerimeterRadio, LatencyDeliversOldPositions) {
   EXPECT_EQ(o.mate_mask, (std::vector<float>{0, 0}));  // nothing arrives in round 0
   const float x1 = a.defender_x()[1], y1 = a.defender_y()[1];
   std::vector<float> act = {0, 0, 1, 0};  // defender 1 moves +x by 0.1 m
-  a.Step(act.data());
+  a.Step(act);
   a.WriteObservation(o.view());
   EXPECT_EQ(o.mate_mask[0], 1.f);
   // Defender 0 sees defender 1 where it was one tick ago.
@@ -667,9 +695,9 @@ TEST(PerimeterRadio, MemoryKeepsTheLastPositionWithItsAge) {
   a.SetDefender(0, 0.f, 0.f);
   a.SetDefender(1, 0.45f, 0.f);
   std::vector<float> act = {0, 0, 1, 0};  // defender 1 flies away along +x
-  a.Step(act.data());                     // heard at x = 0.55; last heard at 0.95 (tick 5)
+  a.Step(act);                     // heard at x = 0.55; last heard at 0.95 (tick 5)
   Obs o(a.spec());
-  for (int t = 0; t < 10; ++t) a.Step(act.data());  // tick 11, at 1.55: out of range
+  for (int t = 0; t < 10; ++t) a.Step(act);  // tick 11, at 1.55: out of range
   a.WriteObservation(o.view());
   EXPECT_EQ(o.mate_mask[0], 1.f);               // still remembered
   EXPECT_NEAR(o.mates[0], 0.95f / 20.f, 1e-5);  // where it was last heard

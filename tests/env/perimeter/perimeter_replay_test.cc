@@ -52,7 +52,7 @@ TEST(PerimeterReplay, RecordsAValidReplay) {
       EXPECT_TRUE(e.contains("defender") && e.contains("attacker"));
       ++events;
     }
-  EXPECT_EQ(events, s.interdictions);
+  EXPECT_EQ(events, s.extra[kInterdictionsStat]);
   EXPECT_GT(events, 0);
   const std::string result = r.outcome["result"];
   EXPECT_EQ(result, s.win ? "win" : (s.loss ? "loss" : "truncated"));
@@ -63,7 +63,7 @@ TEST(PerimeterReplay, RecordsAValidReplay) {
   const auto& alive = r.frames.at("alive").back();
   int dead = 0;
   for (int j = 0; j < 3; ++j) dead += alive[4 + j] == 0.0;
-  EXPECT_EQ(dead, s.interdictions);
+  EXPECT_EQ(dead, s.extra[kInterdictionsStat]);
   // Same seed → same episode.
   const EpisodeStats again = RecordPerimeterReplay(c, 12, Chase, dir.path() / "b.json");
   EXPECT_EQ(again.length, s.length);

@@ -203,12 +203,12 @@ TEST(Train, WritesRunDirectoryRefusesOverwriteAndResumes) {
   const auto out = dir.path() / "run";
   const auto s = Train(c, out, /*resume=*/false, "test", /*progress=*/false);
   EXPECT_EQ(s.env_steps, 2 * 16 * 32);
-  EXPECT_TRUE(std::filesystem::exists(out / "checkpoints" / "latest.pt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "checkpoints" / "latest.ckpt"));
   EXPECT_TRUE(std::filesystem::exists(out / "config.toml"));
   auto table = io::ReadMetricsCsv(out / "metrics.csv");
   EXPECT_EQ(table.columns, MetricColumns());
   EXPECT_EQ(table.rows.size(), 2u);
-  const auto info = ReadCheckpointInfo(out / "checkpoints" / "latest.pt");
+  const auto info = ReadCheckpointInfo(out / "checkpoints" / "latest.ckpt");
   EXPECT_EQ(info.embedding, "attention");
   EXPECT_EQ(info.env_steps, 2 * 16 * 32);
   // The stored config is the resolved one and parses back.
@@ -225,7 +225,7 @@ TEST(Train, WritesRunDirectoryRefusesOverwriteAndResumes) {
   EXPECT_THROW(Train(other, out, true, "test", false), Error);
   EXPECT_THROW(Train(c, dir.path() / "nothing", true, "test", false), Error);
 
-  auto [model, cfg] = LoadPolicyCheckpoint(out / "checkpoints" / "latest.pt");
+  auto [model, cfg] = LoadPolicyCheckpoint(out / "checkpoints" / "latest.ckpt");
   EXPECT_EQ(model->embedding_kind(), "attention");
   EXPECT_EQ(cfg.run.total_env_steps, 3 * 16 * 32);
 }

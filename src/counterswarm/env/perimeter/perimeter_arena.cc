@@ -113,7 +113,7 @@ void PerimeterArena::RadioRound() {
   }
 }
 
-void PerimeterArena::WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row) {
+void PerimeterArena::WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row) const {
   // Teammates as known over the radio: heard this round (or, with memory, ever), at the
   // position their message carried. Brute force over D (the radio itself is O(D²) state).
   const int D = spec_.num_defenders, M = spec_.max_mates, md = spec_.mate_dim;
@@ -127,8 +127,8 @@ void PerimeterArena::WriteRadioMates(int i, const PerimeterObsView& out, const u
   const float rs = static_cast<float>(oc.sensing_radius_m);
   const float rs2 = rs > 0.f ? rs * rs : INFINITY;
   const size_t base = static_cast<size_t>(i) * D;
-  float* mates = out.mates + static_cast<int64_t>(i) * M * md;
-  float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
+  float* mates = out.mates.data() + static_cast<int64_t>(i) * M * md;
+  float* mmask = out.mate_mask.data() + static_cast<int64_t>(i) * M;
   auto known = [&](int j) {
     return j != i && (memory ? known_tick_[base + j] >= 0 : heard_[base + j] != 0) &&
            (!row || row[j]);
@@ -396,8 +396,11 @@ void PerimeterArena::ResolveInterdictions(StepResult* result) {
   result->interdictions = n;
 }
 
-StepResult PerimeterArena::Step(const float* actions) {
+StepResult PerimeterArena::Step(std::span<const float> actions) {
   CS_DEMAND(!done_, "PerimeterArena::Step after the episode ended; call Reset first");
+  ThrowUnless(actions.size() == 2 * static_cast<size_t>(spec_.num_defenders),
+              "PerimeterArena::Step: {} action floats given, expected {} (2 per defender)",
+              actions.size(), 2 * spec_.num_defenders);
   const int D = spec_.num_defenders, A = spec_.num_attackers;
   StepResult result;
   // 1. defenders: displacement = step · a / max(1, |a|); non-finite actions count as zero.
@@ -455,7 +458,23 @@ StepResult PerimeterArena::Step(const float* actions) {
   return result;
 }
 
-void PerimeterArena::WriteObservation(const PerimeterObsView& out, const TeammateLinks* links) {
+void CheckObsView(const PerimeterSpec& s, const PerimeterObsView& v) {
+  const size_t D = s.num_defenders;
+  auto check = [](const char* name, size_t got, size_t want) {
+    ThrowUnless(got == want,
+                "perimeter observation view: '{}' holds {} floats, the arena writes {}", name,
+                got, want);
+  };
+  check("self", v.self.size(), D * s.self_dim);
+  check("mates", v.mates.size(), D * s.max_mates * s.mate_dim);
+  check("mate_mask", v.mate_mask.size(), D * s.max_mates);
+  check("foes", v.foes.size(), D * s.max_foes * s.foe_dim);
+  check("foe_mask", v.foe_mask.size(), D * s.max_foes);
+}
+
+void PerimeterArena::WriteObservation(const PerimeterObsView& out,
+                                      const TeammateLinks* links) const {
+  CheckObsView(spec_, out);
   const int D = spec_.num_defenders, A = spec_.num_attackers;
   const float inv = static_cast<float>(1.0 / config_.observation.scale_m);
   const bool absolute = config_.observation.absolute;
@@ -472,11 +491,11 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
     for (int i = 0; i < D; ++i) {
       const float sx = def_x_[i], sy = def_y_[i];
       const float ox = absolute ? 0.f : sx, oy = absolute ? 0.f : sy;
-      float* self = out.self + 2 * static_cast<int64_t>(i);
+      float* self = out.self.data() + 2 * static_cast<int64_t>(i);
       self[0] = sx * inv;
       self[1] = sy * inv;
-      float* mates = out.mates + static_cast<int64_t>(i) * M * 2;
-      float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
+      float* mates = out.mates.data() + static_cast<int64_t>(i) * M * 2;
+      float* mmask = out.mate_mask.data() + static_cast<int64_t>(i) * M;
       const uint8_t* row = heard ? heard + static_cast<int64_t>(i) * D : nullptr;
       int s = 0;
       for (int j = 0; j < D && write_mates; ++j) {
@@ -487,8 +506,8 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
         mmask[s] = m;
         ++s;
       }
-      float* foes = out.foes + static_cast<int64_t>(i) * F * 3;
-      float* fmask = out.foe_mask + static_cast<int64_t>(i) * F;
+      float* foes = out.foes.data() + static_cast<int64_t>(i) * F * 3;
+      float* fmask = out.foe_mask.data() + static_cast<int64_t>(i) * F;
       for (int j = 0; j < A; ++j) {
         const float a = att_alive_[j] ? 1.f : 0.f;
         foes[3 * j] = a * (att_x_[j] - ox) * inv;
@@ -581,7 +600,7 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
   for (int i = 0; i < D; ++i) {
     const float sx = def_x_[i], sy = def_y_[i];
     const float ox = absolute ? 0.f : sx, oy = absolute ? 0.f : sy;
-    float* self = out.self + 2 * static_cast<int64_t>(i);
+    float* self = out.self.data() + 2 * static_cast<int64_t>(i);
     self[0] = sx * inv;
     self[1] = sy * inv;
     const uint8_t* row = heard ? heard + static_cast<int64_t>(i) * D : nullptr;
@@ -602,8 +621,8 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
         for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
       }
       count = select(count, M);
-      float* mates = out.mates + static_cast<int64_t>(i) * M * 2;
-      float* mmask = out.mate_mask + static_cast<int64_t>(i) * M;
+      float* mates = out.mates.data() + static_cast<int64_t>(i) * M * 2;
+      float* mmask = out.mate_mask.data() + static_cast<int64_t>(i) * M;
       for (int s = 0; s < count; ++s) {
         const int j = static_cast<int>(keys[s] & 0xffffffffu);
         mates[2 * s] = (def_x_[j] - ox) * inv;
@@ -631,8 +650,8 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out, const Teammat
         if (att_alive_[j]) add_foe(j, att_x_[j], att_y_[j]);
     }
     count = select(count, F);
-    float* foes = out.foes + static_cast<int64_t>(i) * F * 3;
-    float* fmask = out.foe_mask + static_cast<int64_t>(i) * F;
+    float* foes = out.foes.data() + static_cast<int64_t>(i) * F * 3;
+    float* fmask = out.foe_mask.data() + static_cast<int64_t>(i) * F;
     for (int s = 0; s < count; ++s) {
       const int j = static_cast<int>(keys[s] & 0xffffffffu);
       foes[3 * s] = (att_x_[j] - ox) * inv;

@@ -73,14 +73,18 @@ struct PerimeterSpec {
 /// Validates `config` and derives the shapes.
 PerimeterSpec MakeSpec(const PerimeterConfig& config);
 
-/// Where one arena writes its observation: each pointer holds D rows (see the env card).
+/// Where one arena writes its observation: each span holds D rows (see the env card).
+/// WriteObservation refuses a view whose sizes do not match the spec (Error naming it).
 struct PerimeterObsView {
-  float* self = nullptr;       // (D × self_dim)
-  float* mates = nullptr;      // (D × max_mates × mate_dim)
-  float* mate_mask = nullptr;  // (D × max_mates)
-  float* foes = nullptr;       // (D × max_foes × foe_dim)
-  float* foe_mask = nullptr;   // (D × max_foes)
+  std::span<float> self;       // (D × self_dim)
+  std::span<float> mates;      // (D × max_mates × mate_dim)
+  std::span<float> mate_mask;  // (D × max_mates)
+  std::span<float> foes;       // (D × max_foes × foe_dim)
+  std::span<float> foe_mask;   // (D × max_foes)
 };
+
+/// Throws Error naming the field when `view` does not fit `spec` (sizes differ).
+void CheckObsView(const PerimeterSpec& spec, const PerimeterObsView& view);
 
 /// Optional per-round teammate links (the plug-in point for external radio models): when
 /// given, defender i's teammate set M holds only teammates j with heard[i·D + j] != 0 (its
@@ -121,11 +125,12 @@ class PerimeterArena {
 
   /// Starts a new episode: spawns both sides, draws per-episode randomness from `rng`.
   void Reset(Rng& rng);
-  /// Advances one tick with `actions` (D × 2). Calling Step after the episode ended is an
-  /// error (CS_DEMAND); call Reset.
-  StepResult Step(const float* actions);
-  /// Writes every defender's observation of the current state.
-  void WriteObservation(const PerimeterObsView& out, const TeammateLinks* links = nullptr);
+  /// Advances one tick with `actions` (D × 2; another size throws Error). Calling Step after
+  /// the episode ended is an error (CS_DEMAND); call Reset.
+  StepResult Step(std::span<const float> actions);
+  /// Writes every defender's observation of the current state (scratch buffers only: the
+  /// simulated state does not change). Throws Error when `out` does not fit the spec.
+  void WriteObservation(const PerimeterObsView& out, const TeammateLinks* links = nullptr) const;
 
   // --- state (SoA; positions relative to the region centre, m) ---
   std::span<const float> defender_x() const { return def_x_; }
@@ -177,7 +182,7 @@ class PerimeterArena {
   void UpdateAttackerVelocities();
   void ResolveInterdictions(StepResult* result);
   void RadioRound();
-  void WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row);
+  void WriteRadioMates(int i, const PerimeterObsView& out, const uint8_t* row) const;
 
   PerimeterConfig config_;
   PerimeterSpec spec_;
@@ -209,8 +214,9 @@ class PerimeterArena {
   std::vector<Interdiction> interdictions_;
   std::vector<uint8_t> def_used_;
   SpatialHash def_grid_;   // defenders, cell = interaction radius (interdiction / swerve)
-  SpatialHash sense_def_;  // defenders, cell = sensing radius
-  SpatialHash sense_att_;  // live attackers, cell = sensing radius
+  // Observation scratch (mutable: WriteObservation is const and changes only these).
+  mutable SpatialHash sense_def_;  // defenders, cell = sensing radius
+  mutable SpatialHash sense_att_;  // live attackers, cell = sensing radius
   // radio (observation.radio_mates)
   std::unique_ptr<comms::RadioChannel> radio_;
   Rng radio_rng_;
@@ -220,7 +226,7 @@ class PerimeterArena {
   std::vector<float> known_x_, known_y_;      // (D × D) last received position, m
   std::vector<int> known_tick_;               // (D × D) tick it was sent (−1 = never)
   int64_t episode_messages_ = 0;
-  std::vector<uint64_t> near_key_;  // (max(D, A)) sort keys: distance² bits << 32 | index
+  mutable std::vector<uint64_t> near_key_;  // (max(D, A)) sort keys: distance² bits << 32 | index
 };
 
 }  // namespace counterswarm::env::perimeter

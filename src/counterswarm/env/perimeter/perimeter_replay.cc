@@ -66,7 +66,7 @@ EpisodeStats RecordPerimeterReplay(const PerimeterConfig& config, uint64_t seed,
   while (!arena.done()) {
     std::fill(actions.begin(), actions.end(), 0.f);
     policy(arena, actions.data());
-    r = arena.Step(actions.data());
+    r = arena.Step(actions);
     AddFrame(&w, arena, &pos, &alive);
     for (const Interdiction& x : arena.interdictions()) {
       w.AddEvent({{"type", "interdiction"}, {"defender", x.defender}, {"attacker", x.attacker}});
@@ -75,13 +75,13 @@ EpisodeStats RecordPerimeterReplay(const PerimeterConfig& config, uint64_t seed,
   EpisodeStats s;
   s.team_reward = arena.episode_team_reward();
   s.length = arena.tick();
-  s.interdictions = arena.episode_interdictions();
+  s.extra[kInterdictionsStat] = arena.episode_interdictions();
   s.win = r.win;
   s.loss = r.loss;
   s.env = 0;
   w.SetOutcome({{"result", r.win ? "win" : (r.loss ? "loss" : "truncated")},
                 {"team_reward", s.team_reward},
-                {"interdictions", s.interdictions},
+                {"interdictions", arena.episode_interdictions()},
                 {"length", s.length},
                 {"attackers_left", arena.num_alive_attackers()}});
   w.Save(out);

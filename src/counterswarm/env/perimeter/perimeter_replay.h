@@ -14,7 +14,7 @@
 #include <functional>
 
 #include "counterswarm/env/perimeter/perimeter_arena.h"
-#include "counterswarm/env/perimeter/perimeter_batch.h"
+#include "counterswarm/env/perimeter/perimeter_env.h"
 
 namespace counterswarm::env::perimeter {
 

@@ -1,0 +1,185 @@
+#include "counterswarm/rl/ppo/env_ppo.h"
+
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "counterswarm/common/check.h"
+#include "counterswarm/common/config.h"
+#include "counterswarm/env/core/batch_buffers.h"
+#include "counterswarm/env/registry/env_registry.h"
+#include "counterswarm/io/checkpoint.h"
+#include "counterswarm/io/run_dir.h"
+#include "counterswarm/rl/ppo/perimeter_ppo.h"
+
+namespace counterswarm::rl::ppo {
+
+namespace {
+
+// The sections of a generic train config, env table opaque (the registry validates it).
+struct Sections {
+  EnvTrainConfig* c;
+  template <class V>
+  void Visit(V& v) {
+    v.Table("env", c->env);
+    v.Section("run", c->run);
+    v.Section("model", c->model);
+    v.Section("ppo", c->ppo);
+  }
+};
+
+bool HasSets(const env::EnvSpec& spec) {
+  for (const auto& f : spec.obs)
+    if (f.kind == env::FieldKind::kSet) return true;
+  return false;
+}
+
+std::vector<std::span<float>> Spans(const ObsTensors& o) { return o.Spans(); }
+
+}  // namespace
+
+EnvTrainConfig LoadEnvTrainConfig(const toml::table& table, const std::string& source) {
+  EnvTrainConfig c;
+  const toml::table* env = table["env"].as_table();
+  ThrowUnless(env != nullptr && (*env)["name"].is_string(),
+              "{}: the train config needs [env] name = \"<env>\" (one of the envs of "
+              "`counterswarm env list`)",
+              source);
+  c.env_name = (*env)["name"].value_or(std::string());
+  toml::table env_table = *env;
+  env_table.erase("name");
+  // Defaults that depend on the env: without sets, an MLP actor and critic.
+  const auto made = env::FindEnv(c.env_name).make(env_table, source);
+  if (!HasSets(made->spec())) {
+    c.model.embedding.kind = "concat";
+    c.model.critic_embedding = "same";
+  }
+  toml::table rest = table;
+  rest.insert_or_assign("env", env_table);
+  Sections sections{&c};
+  config::Reader reader(rest, source);
+  sections.Visit(reader);
+  reader.Finish();
+  c.run.Validate();
+  c.model.Validate();
+  c.ppo.Validate();
+  return c;
+}
+
+std::string EnvTrainConfig::ResolvedToml() const {
+  const auto& entry = env::FindEnv(env_name);
+  toml::table env_resolved = config::ParseToml(entry.resolve(env, "[env]"), "[env]");
+  env_resolved.insert("name", env_name);
+  toml::table t;
+  t.insert("env", env_resolved);
+  t.insert("run", config::ToTable(run));
+  t.insert("model", config::ToTable(model));
+  t.insert("ppo", config::ToTable(ppo));
+  std::ostringstream os;
+  os << t << "\n";
+  return os.str();
+}
+
+PpoEnvAdapter AdapterFor(const std::string& name, const toml::table& env_table,
+                         const std::string& source) {
+  if (name == "perimeter") {
+    return PerimeterAdapter(config::FromTable<env::perimeter::PerimeterConfig>(env_table, source));
+  }
+  return {};
+}
+
+namespace {
+
+PpoSetup SetupOf(const EnvTrainConfig& c) {
+  PpoSetup s;
+  s.run = c.run;
+  s.model = c.model;
+  s.ppo = c.ppo;
+  s.config_toml = c.ResolvedToml();
+  const std::string name = c.env_name;
+  const toml::table env = c.env;
+  const int num_envs = c.ppo.num_envs;
+  s.make_batch = [name, env, num_envs](uint64_t seed, ThreadPool* pool) {
+    return env::MakeBatchedEnv(name, env, "[env]", num_envs, seed, pool);
+  };
+  s.adapter = AdapterFor(c.env_name, c.env, "[env]");
+  return s;
+}
+
+}  // namespace
+
+TrainSummary TrainEnv(const EnvTrainConfig& config, const std::filesystem::path& out, bool resume,
+                      const std::string& command_line, bool show_progress) {
+  rl::CheckRunDirectory(out, resume);
+  Ppo ppo(SetupOf(config));
+  rl::TrainerOptions o;
+  o.label = fmt::format("train {} {}", config.env_name, config.model.embedding.kind);
+  o.checkpoint_kind = "ppo";
+  o.total_env_steps = config.run.total_env_steps;
+  o.log_interval_env_steps = config.run.log_interval_env_steps;
+  o.checkpoint_interval_env_steps = config.run.checkpoint_interval_env_steps;
+  o.metrics_window_env_steps = config.run.metrics_window_env_steps;
+  o.episode_stats = ppo.spec().episode_stats;
+  o.show_progress = show_progress;
+  rl::TrainerState resumed;
+  if (resume) resumed = rl::ResumeTrainer(ppo, o, out);
+  io::RunDir dir(out, config.ResolvedToml(), command_line);
+  dir.UpdateMeta({{"env", config.env_name},
+                  {"embedding", config.model.embedding.kind},
+                  {"seed", config.run.seed},
+                  {"torch_threads", config.run.torch_threads},
+                  {"resumed_from_env_steps", ppo.env_steps()}});
+  const TrainSummary summary = rl::RunTrainer(ppo, o, out, resume ? &resumed : nullptr);
+  dir.Finish({{"env_steps", summary.env_steps},
+              {"wall_seconds", summary.wall_seconds},
+              {"final_team_reward", summary.final_team_reward},
+              {"final_win_rate", summary.final_win_rate}});
+  return summary;
+}
+
+EnvPolicy LoadEnvPolicy(const std::filesystem::path& path) {
+  const io::Checkpoint ckpt = io::ReadCheckpoint(path, "ppo");
+  const CheckpointInfo info = ReadCheckpointInfo(path);
+  EnvPolicy p;
+  p.config = LoadEnvTrainConfig(config::ParseToml(info.config_toml, path.string()), path.string());
+  const auto env = env::FindEnv(p.config.env_name).make(p.config.env, path.string());
+  p.layout = ObsLayout::Of(env->spec());
+  const PpoEnvAdapter adapter = AdapterFor(p.config.env_name, p.config.env, path.string());
+  const int extra = p.config.ppo.centralized_critic ? adapter.critic_extra_dim : 0;
+  p.model = LoadModel(PpoSection(ckpt, path.string()), p.config.model, p.layout.dims,
+                      env->spec().action.dim, extra, adapter.relative_obs, path.string());
+  return p;
+}
+
+std::vector<env::EpisodeStats> EvaluateEnvPolicy(const EnvPolicy& p, int episodes, uint64_t seed) {
+  ThrowUnless(episodes >= 1, "--episodes must be >= 1, got {}", episodes);
+  torch::NoGradGuard no_grad;
+  nn::ActorCritic model = p.model;  // the holder's -> is const on a const EnvPolicy
+  env::BatchedEnv batch =
+      env::MakeBatchedEnv(p.config.env_name, p.config.env, "[env]", episodes, seed, nullptr);
+  const auto& spec = batch.spec();
+  const int64_t rows = batch.num_rows();
+  ObsTensors obs = ObsTensors::Zeros(rows, spec);
+  env::BatchStorage rest(spec, episodes, false);
+  env::BatchBuffers b = rest.buffers();
+  b.obs = Spans(obs);
+  batch.Reset(b);
+  std::vector<env::EpisodeStats> first(episodes);
+  std::vector<uint8_t> have(episodes, 0);
+  int remaining = episodes;
+  // Every env plays until its first episode ends (auto-reset envs keep stepping, unused).
+  for (int64_t t = 0; remaining > 0; ++t) {
+    ThrowUnless(t <= 100LL * spec.max_ticks, "evaluation: episodes did not end");
+    const auto action = model->Mean(obs.Batch(p.layout)).contiguous();
+    batch.Step({action.data_ptr<float>(), static_cast<size_t>(action.numel())}, b);
+    for (const auto& e : batch.TakeFinishedEpisodes()) {
+      if (have[e.env]) continue;
+      have[e.env] = 1;
+      first[e.env] = e;
+      --remaining;
+    }
+  }
+  return first;
+}
+
+}  // namespace counterswarm::rl::ppo
