@@ -1,3 +1,6 @@
+# Helpers every test binary links (ErrorOf, TempDir).
+add_subdirectory(support)
+
 # One folder per module, mirroring src/counterswarm/. A folder appears when its module does.
 foreach(module common math io physics control world comms env baselines nn rl apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

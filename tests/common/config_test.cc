@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/error_of.h"
+
 namespace counterswarm::config {
 namespace {
 
@@ -30,12 +32,7 @@ struct Outer {
 };
 
 std::string ErrorOf(std::string_view text) {
-  try {
-    FromString<Outer>(text, "cfg.toml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { FromString<Outer>(text, "cfg.toml"); });
 }
 
 TEST(Config, DefaultsWhenEmpty) {

@@ -3,18 +3,12 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
+#include "support/error_of.h"
 
 namespace counterswarm::comms {
 namespace {
 
-std::string ErrorOf(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(RadioConfig, DefaultsValidate) { EXPECT_NO_THROW(RadioConfig{}.Validate()); }
 

@@ -3,7 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
-#include "test_dir.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::io {
 namespace {
@@ -23,12 +24,8 @@ TEST(AtomicFile, WritesReplacesAndLeavesNoTemp) {
 }
 
 TEST(AtomicFile, ErrorsNameThePath) {
-  try {
-    ReadFile("/nonexistent/dir/x.json");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/dir/x.json"), std::string::npos);
-  }
+  const std::string msg = testing::ErrorOf([] { ReadFile("/nonexistent/dir/x.json"); });
+  EXPECT_NE(msg.find("/nonexistent/dir/x.json"), std::string::npos) << msg;
   EXPECT_THROW(AtomicWriteFile("/proc/cs_cannot/x", "a"), Error);
 }
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
-#include "test_dir.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::io {
 namespace {

@@ -5,7 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
-#include "test_dir.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::io {
 namespace {
@@ -50,12 +51,7 @@ TEST(Replay, WriterRejectsWrongLengths) {
 }
 
 std::string ErrorOf(const nlohmann::json& j) {
-  try {
-    ReplayFromJson(j);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { ReplayFromJson(j); });
 }
 
 TEST(Replay, ReaderRejectsBadInput) {
@@ -81,7 +77,7 @@ TEST(Replay, ReaderRejectsBadInput) {
 
 TEST(Replay, LoadRejectsNonJson) {
   testing::TempDir dir;
-  std::ofstream(dir.path() / "x.json") << "{not json";
+  dir.Write("x.json", "{not json");
   EXPECT_THROW(LoadReplay(dir.path() / "x.json"), Error);
 }
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/io/atomic_file.h"
-#include "test_dir.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::io {
 namespace {

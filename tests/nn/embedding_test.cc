@@ -9,6 +9,7 @@
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/nn/actor_critic.h"
+#include "support/error_of.h"
 
 namespace counterswarm::nn {
 namespace {
@@ -168,14 +169,9 @@ TEST(ConcatEmbedding, RefusesAnotherSwarmSizeClearly) {
   auto ok = RandomBatch(2, 9, 10, 8);
   EXPECT_EQ(Forward(e, ok).size(1), 16);
   auto bigger = RandomBatch(2, 19, 20, 8);
-  try {
-    Forward(e, bigger);
-    FAIL() << "concat accepted another swarm size";
-  } catch (const Error& err) {
-    const std::string msg = err.what();
-    EXPECT_NE(msg.find("concat"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("10 defenders vs 10 attackers"), std::string::npos) << msg;
-  }
+  const std::string msg = testing::ErrorOf([&] { Forward(e, bigger); });
+  EXPECT_NE(msg.find("concat"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("10 defenders vs 10 attackers"), std::string::npos) << msg;
 }
 
 TEST(ConcatEmbedding, IsNotPermutationInvariant) {

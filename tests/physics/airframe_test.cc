@@ -4,20 +4,14 @@
 
 #include <gtest/gtest.h>
 
-#include "../io/test_dir.h"
 #include "counterswarm/common/check.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::physics {
 namespace {
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(Airframe, GenericQuadFileMatchesTheIssue) {
   const QuadrotorParams p = LoadAirframeByName("generic_quad");
@@ -78,11 +72,7 @@ TEST(Airframe, RacerHasThrustToWeightAboutFour) {
 
 class AirframeFileTest : public ::testing::Test {
  protected:
-  std::string Write(const std::string& text) {
-    const auto path = dir_.path() / "bad.toml";
-    std::ofstream(path) << text;
-    return path.string();
-  }
+  std::string Write(const std::string& text) { return dir_.Write("bad.toml", text).string(); }
   std::string Generic() {
     std::ifstream in(AirframeDir() / "generic_quad.toml");
     return std::string(std::istreambuf_iterator<char>(in), {});

@@ -8,8 +8,8 @@
 #define STB_IMAGE_IMPLEMENTATION
 #include <stb/stb_image.h>
 
-#include "../io/test_dir.h"
 #include "counterswarm/common/check.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::world {
 namespace {

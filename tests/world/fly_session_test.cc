@@ -2,9 +2,10 @@
 
 #include <gtest/gtest.h>
 
-#include "../io/test_dir.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/replay.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::world {
 namespace {
@@ -98,13 +99,10 @@ duration_s = 10.0
 }
 
 TEST(FlySession, ConfigErrorsNameTheKey) {
-  try {
-    config::FromString<FlyConfig>("[fly]\nmax_time = 3.0\n", "s.toml");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("s.toml:2"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("fly.max_time"), std::string::npos) << e.what();
-  }
+  const std::string msg =
+      testing::ErrorOf([] { config::FromString<FlyConfig>("[fly]\nmax_time = 3.0\n", "s.toml"); });
+  EXPECT_NE(msg.find("s.toml:2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("fly.max_time"), std::string::npos) << msg;
   EXPECT_THROW(config::FromString<FlyConfig>("[mission]\nframe = \"sky\"\n"), Error);
 }
 

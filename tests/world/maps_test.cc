@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
+#include "support/error_of.h"
 
 namespace counterswarm::world {
 namespace {
@@ -82,12 +83,8 @@ TEST(Maps, BadConfigsAreErrors) {
   c = MapConfig{};
   c.num_blocks = 500;  // cannot fit into an 80 m square with 2 m gaps
   c.field_half_extent_m = 20;
-  try {
-    BuildMap(c);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("could only place"), std::string::npos) << e.what();
-  }
+  const std::string msg = testing::ErrorOf([&] { BuildMap(c); });
+  EXPECT_NE(msg.find("could only place"), std::string::npos) << msg;
 }
 
 }  // namespace

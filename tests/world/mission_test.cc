@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
+#include "support/error_of.h"
 
 namespace counterswarm::world {
 namespace {
@@ -42,12 +43,7 @@ duration_s = 4.0
 }
 
 std::string ErrorOf(const std::string& text) {
-  try {
-    config::FromString<Mission>(text, "mission.toml");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { config::FromString<Mission>(text, "mission.toml"); });
 }
 
 TEST(Mission, BadScriptsNameStepKeyAndLine) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
+#include "support/error_of.h"
 
 namespace counterswarm::env::formation {
 namespace {
@@ -20,14 +21,7 @@ FormationConfig Config(int n, const std::string& radio, const std::string& order
   return c;
 }
 
-std::string ErrorOf(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorOf;
 
 TEST(Formation, SpawnDensityAndSeeds) {
   FormationSim a(Config(200, "full"), 7), b(Config(200, "disk:3"), 7), c(Config(200, "full"), 8);

@@ -6,17 +6,13 @@
 
 #include "counterswarm/common/config.h"
 #include "counterswarm/env/perimeter/perimeter_arena.h"
+#include "support/error_of.h"
 
 namespace counterswarm::env::perimeter {
 namespace {
 
 std::string ErrorOf(const std::vector<std::string>& overrides) {
-  try {
-    config::FromOverrides<PerimeterConfig>(overrides);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorOf([&] { config::FromOverrides<PerimeterConfig>(overrides); });
 }
 
 TEST(PerimeterConfig, DefaultsReproduceThesisSetUp) {

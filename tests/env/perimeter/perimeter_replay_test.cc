@@ -2,8 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include "../../io/test_dir.h"
 #include "counterswarm/io/replay.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::env::perimeter {
 namespace {
