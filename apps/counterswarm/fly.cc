@@ -88,13 +88,14 @@ void RunFlyCommand(const FlyCli& cli) {
   const double rtf = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   std::printf("\nsim time %.2f s (%lld ticks), wall time %.3f s, real-time factor %.0fx\n",
               r.sim_time_s, static_cast<long long>(r.ticks), r.wall_time_s, rtf);
+  // The run directory is complete (meta.json end time and summary) before the verdict.
+  run.Finish(r.ToJson());
   std::printf("mission completed: %s\n", r.all_completed ? "all drones" : "NOT by every drone");
   std::printf("replay: %s\n", r.replay_path.string().c_str());
   if (!r.camera_files.empty()) {
     std::printf("camera: %zu PNG files in %s\n", r.camera_files.size(),
                 (run.root() / "camera").string().c_str());
   }
-  run.Finish(r.ToJson());
 }
 
 void SetupFly(CLI::App& cmd) {

@@ -76,10 +76,20 @@ int main(int argc, char** argv) {
     e.setup(*sub);
   }
 
+  // Exit status: 0 on success (--help and --version included); 2 for every user error, both
+  // the command line CLI11 rejects (unknown flag, missing argument, value out of range) and
+  // bad input a verb reports by throwing Error; a verb's own non-zero status passes
+  // through (CLI::RuntimeError, e.g. a failed benchmark run); 3 for anything unexpected.
   try {
     cli.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return cli.exit(e);  // prints the help or the version
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();
   } catch (const CLI::ParseError& e) {
-    return cli.exit(e);
+    std::fprintf(stderr, "counterswarm: error: %s\nRun with --help for more information.\n",
+                 e.what());
+    return 2;
   } catch (const Error& e) {
     std::fprintf(stderr, "counterswarm: error: %s\n", e.what());
     return 2;
