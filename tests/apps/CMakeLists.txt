@@ -1,77 +1,156 @@
-# The CLI contract: --help, --version, unknown flags are errors.
-add_test(NAME cli_help COMMAND counterswarm --help)
-add_test(NAME cli_version COMMAND counterswarm --version)
-set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "counterswarm [0-9]+\\.[0-9]+")
-add_test(NAME cli_unknown_flag COMMAND counterswarm --no-such-flag)
-set_tests_properties(cli_unknown_flag PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli_no_verb COMMAND counterswarm)
-set_tests_properties(cli_no_verb PROPERTIES WILL_FAIL TRUE)
+# The CLI contract, end to end. Every test runs through cli_check (cli_check.cc documents
+# its checks): the exit status (0, or 2 for bad input), the output, and the files under the
+# test's own --out directory, which cli_check clears first, read with the project's readers.
+add_executable(cli_check cli_check.cc)
+target_link_libraries(cli_check PRIVATE cs_io nlohmann_json::nlohmann_json)
+if(TARGET cs_rl_ppo)
+  target_link_libraries(cli_check PRIVATE cs_rl_ppo)
+  target_compile_definitions(cli_check PRIVATE CS_CLI_CHECK_TORCH)
+endif()
+cs_warnings(cli_check)
+
+# cs_cli_test(NAME <cli_check checks> -- <counterswarm arguments>)
+function(cs_cli_test name)
+  set(args ${ARGN})
+  list(FIND args "--" sep)
+  if(sep LESS 0)
+    message(FATAL_ERROR "cs_cli_test(${name}): no -- before the counterswarm arguments")
+  endif()
+  math(EXPR at "${sep} + 1")
+  list(INSERT args ${at} $<TARGET_FILE:counterswarm>)
+  add_test(NAME ${name} COMMAND cli_check ${args})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endfunction()
+
+set(runs ${CMAKE_BINARY_DIR}/test-runs)
+# Bad input: exit status 2 and "counterswarm: error: <what>" on stderr, nothing written.
+set(bad --expect-exit 2)
+
+# --help and --version exit 0; a bad command line is a user error (exit 2).
+cs_cli_test(cli_help --expect-output "^Usage: .*counterswarm" --expect-output "^  fly "
+            --expect-output "^  perimeter " --expect-output "^  formation " -- --help)
+cs_cli_test(cli_help_verb --expect-output "^Usage: .*train" --expect-output "--embedding"
+            -- perimeter train --help)
+cs_cli_test(cli_version --expect-output "^counterswarm [0-9]+\\.[0-9]+\\.[0-9]+$" -- --version)
+cs_cli_test(cli_unknown_flag ${bad} --expect-stderr "^counterswarm: error: .*--no-such-flag"
+            --out-dir ${runs}/unknown-flag --expect-no-file "*"
+            -- fly --no-such-flag --out ${runs}/unknown-flag)
+cs_cli_test(cli_no_verb ${bad} --expect-stderr "^counterswarm: error: .*subcommand" --)
+
 # `counterswarm fly` (docs/fly.md): the default mission with two drones completes without
 # crashes; the committed example files load; bad settings are clear errors (exit 2).
 if(TARGET cs_world)
-  add_test(NAME cli_fly_default
-           COMMAND counterswarm fly --drones 2 --out ${CMAKE_BINARY_DIR}/test-runs/fly-default)
-  set_tests_properties(cli_fly_default PROPERTIES
-                       PASS_REGULAR_EXPRESSION "mission completed: all drones"
-                       FAIL_REGULAR_EXPRESSION "error")
-  add_test(NAME cli_fly_example_files
-           COMMAND counterswarm fly --settings ${CMAKE_SOURCE_DIR}/configs/fly-default.toml
-                   --mission ${CMAKE_SOURCE_DIR}/configs/missions/square.toml --camera
-                   --set fly.camera_every_s=10 --out ${CMAKE_BINARY_DIR}/test-runs/fly-files)
-  set_tests_properties(cli_fly_example_files PROPERTIES
-                       PASS_REGULAR_EXPRESSION "mission completed: all drones.*camera: [0-9]+ PNG")
-  add_test(NAME cli_fly_bad_key
-           COMMAND counterswarm fly --set map.num_blokcs=3 --out ${CMAKE_BINARY_DIR}/test-runs/fly-bad)
-  set_tests_properties(cli_fly_bad_key PROPERTIES
-                       PASS_REGULAR_EXPRESSION "error: .*map.num_blokcs")
-endif()
-if(TARGET cs_world)
-  add_test(NAME cli_fly_survey
-           COMMAND counterswarm fly --mission ${CMAKE_SOURCE_DIR}/configs/missions/survey.toml
-                   --drones 3 --threads 2 --out ${CMAKE_BINARY_DIR}/test-runs/fly-survey)
-  set_tests_properties(cli_fly_survey PROPERTIES
-                       PASS_REGULAR_EXPRESSION "mission completed: all drones")
+  set(fly_files --expect-file config.toml:file --expect-file meta.json:meta
+                --expect-file replays/flight.json:replay=fly)
+  cs_cli_test(cli_fly_default --expect-output "^mission completed: all drones$"
+              --forbid-output "error" --out-dir ${runs}/fly-default ${fly_files}
+              -- fly --drones 2 --out ${runs}/fly-default)
+  cs_cli_test(cli_fly_example_files --expect-output "^mission completed: all drones$"
+              --expect-output "^camera: [0-9]+ PNG files"
+              --out-dir ${runs}/fly-files ${fly_files} --expect-file camera/*.png:png
+              -- fly --settings ${CMAKE_SOURCE_DIR}/configs/fly-default.toml
+                 --mission ${CMAKE_SOURCE_DIR}/configs/missions/square.toml --camera
+                 --set fly.camera_every_s=10 --out ${runs}/fly-files)
+  cs_cli_test(cli_fly_survey --expect-output "^mission completed: all drones$"
+              --out-dir ${runs}/fly-survey ${fly_files}
+              -- fly --mission ${CMAKE_SOURCE_DIR}/configs/missions/survey.toml
+                 --drones 3 --threads 2 --out ${runs}/fly-survey)
+  cs_cli_test(cli_fly_bad_key ${bad} --expect-stderr "^counterswarm: error: .*map\\.num_blokcs"
+              --out-dir ${runs}/fly-bad --expect-no-file "*"
+              -- fly --set map.num_blokcs=3 --out ${runs}/fly-bad)
+  cs_cli_test(cli_fly_bad_threads ${bad} --expect-stderr "^counterswarm: error: .*--threads"
+              --out-dir ${runs}/fly-bad-threads --expect-no-file "*"
+              -- fly --threads 0 --out ${runs}/fly-bad-threads)
 endif()
 
 # Perimeter and formation verbs end to end (tiny budgets; each a few seconds).
 if(TARGET cs_baselines)
-  add_test(NAME cli_perimeter_baselines
-           COMMAND counterswarm perimeter baselines --episodes 20 --seed 3)
-  set_tests_properties(cli_perimeter_baselines PROPERTIES PASS_REGULAR_EXPRESSION "greedy")
-  add_test(NAME cli_perimeter_baselines_bad COMMAND counterswarm perimeter baselines --attackers 0)
-  set_tests_properties(cli_perimeter_baselines_bad PROPERTIES
-                       PASS_REGULAR_EXPRESSION "error: .*attackers")
+  cs_cli_test(cli_perimeter_baselines --expect-output "^random +[0-9]"
+              --expect-output "^greedy +[0-9]" --expect-output "^hungarian +[0-9]"
+              --out-dir ${runs}/perimeter-baselines
+              --expect-file perimeter-random.json:replay=perimeter
+              --expect-file perimeter-greedy.json:replay=perimeter
+              --expect-file perimeter-hungarian.json:replay=perimeter
+              -- perimeter baselines --episodes 20 --seed 3 --replay ${runs}/perimeter-baselines)
+  cs_cli_test(cli_perimeter_baselines_bad ${bad} --expect-stderr "^counterswarm: error: .*attackers"
+              --out-dir ${runs}/perimeter-baselines-bad --expect-no-file "*"
+              -- perimeter baselines --attackers 0 --replay ${runs}/perimeter-baselines-bad)
 endif()
 if(TARGET cs_env_formation)
-  add_test(NAME cli_formation_run
-           COMMAND counterswarm formation run --model disk:10 --agents 25 --seed 2
-                   --out ${CMAKE_BINARY_DIR}/test-runs/formation-run)
-  add_test(NAME cli_formation_bad_model
-           COMMAND counterswarm formation run --model nosuchradio --out ${CMAKE_BINARY_DIR}/test-runs/formation-bad)
-  set_tests_properties(cli_formation_bad_model PROPERTIES PASS_REGULAR_EXPRESSION "error: .*nosuchradio")
+  cs_cli_test(cli_formation_run
+              --expect-output "^disk:10 N=25 seed=2: converged after [0-9]+ rounds"
+              --out-dir ${runs}/formation-run --expect-file config.toml:file
+              --expect-file meta.json:meta --expect-file replays/formation.json:replay=formation
+              -- formation run --model disk:10 --agents 25 --seed 2 --out ${runs}/formation-run)
+  cs_cli_test(cli_formation_bad_model ${bad} --expect-stderr "^counterswarm: error: .*nosuchradio"
+              --out-dir ${runs}/formation-bad --expect-no-file "*"
+              -- formation run --model nosuchradio --out ${runs}/formation-bad)
+  cs_cli_test(cli_formation_bench --expect-output "^wrote .*formation.csv"
+              --out-dir ${runs}/formation-bench --expect-file meta.json:meta
+              --expect-file "formation.csv:csv=model,agents,trials,converged,not_converged,rounds_mean"
+              --expect-file residual_vs_agents.svg:svg --expect-file rounds_vs_agents.svg:svg
+              -- formation bench --models full,disk:3 --agents 10,20 --trials 2 --threads 2
+                 --out ${runs}/formation-bench)
+  cs_cli_test(cli_formation_bench_bad ${bad}
+              --expect-stderr "^counterswarm: error: --agents: 'x' is not a whole number"
+              --out-dir ${runs}/formation-bench-bad --expect-no-file "*"
+              -- formation bench --agents 10,x --out ${runs}/formation-bench-bad)
 endif()
+# (CLI11 reports an unknown suite name as a missing subcommand.)
+cs_cli_test(cli_bench_bad ${bad} --expect-stderr "^counterswarm: error: A subcommand is required"
+            -- bench no_such_suite)
+
 if(TARGET cs_rl_ppo)
-  # train (2 v 2, a few thousand env steps) -> eval at other sizes and under radio models.
-  set(cs_ppo_run ${CMAKE_BINARY_DIR}/test-runs/perimeter-train)
-  add_test(NAME cli_perimeter_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${cs_ppo_run})
-  set_tests_properties(cli_perimeter_clean PROPERTIES FIXTURES_SETUP perimeter_clean)
-  add_test(NAME cli_perimeter_train
-           COMMAND counterswarm perimeter train --embedding mean --defenders 2 --attackers 2
-                   --steps 4096 --seed 1 --quiet --out ${cs_ppo_run})
-  set_tests_properties(cli_perimeter_train PROPERTIES FIXTURES_REQUIRED perimeter_clean
-                       FIXTURES_SETUP perimeter_run)
-  add_test(NAME cli_perimeter_eval
-           COMMAND counterswarm perimeter eval ${cs_ppo_run} --episodes 4 --sizes 3
-                   --radios full,disk:3 --replays 1 --no-sampled)
-  set_tests_properties(cli_perimeter_eval PROPERTIES FIXTURES_REQUIRED perimeter_run
-                       PASS_REGULAR_EXPRESSION "radio disk:3")
-  add_test(NAME cli_perimeter_eval_bad_radio
-           COMMAND counterswarm perimeter eval ${cs_ppo_run} --radios warp_drive)
-  set_tests_properties(cli_perimeter_eval_bad_radio PROPERTIES FIXTURES_REQUIRED perimeter_run
-                       PASS_REGULAR_EXPRESSION "error: .*warp_drive")
-  add_test(NAME cli_perimeter_train_exists
-           COMMAND counterswarm perimeter train --embedding mean --defenders 2 --attackers 2
-                   --steps 4096 --out ${cs_ppo_run})
-  set_tests_properties(cli_perimeter_train_exists PROPERTIES FIXTURES_REQUIRED perimeter_run
-                       PASS_REGULAR_EXPRESSION "already holds a run")
+  # train (2 v 2, one iteration) -> eval at other sizes and under radio models -> curves.
+  # The run lives alone in perimeter/runs/ so that `perimeter curves` sees exactly it.
+  set(run ${runs}/perimeter/runs/mean-s1)
+  set(train_files --expect-file config.toml:file --expect-file meta.json:meta
+                  --expect-file metrics.csv:metrics --expect-file checkpoints/latest.pt:checkpoint=mean)
+  cs_cli_test(cli_perimeter_train --expect-output "^perimeter train: mean 2v2, [0-9]+ env steps"
+              --out-dir ${run} ${train_files}
+              -- perimeter train --embedding mean --defenders 2 --attackers 2
+                 --steps 4096 --seed 1 --quiet --out ${run})
+  set_tests_properties(cli_perimeter_train PROPERTIES FIXTURES_SETUP perimeter_run)
+  cs_cli_test(cli_perimeter_train_exists ${bad} --expect-stderr "already holds a run"
+              --files-in ${run} ${train_files}
+              -- perimeter train --embedding mean --defenders 2 --attackers 2
+                 --steps 4096 --out ${run})
+  cs_cli_test(cli_perimeter_train_bad ${bad} --expect-stderr "^counterswarm: error: .*--embedding"
+              --out-dir ${runs}/perimeter-train-bad --expect-no-file "*"
+              -- perimeter train --embedding lstm --out ${runs}/perimeter-train-bad)
+  cs_cli_test(cli_perimeter_train_bad_config ${bad}
+              --expect-stderr "^counterswarm: error: .*clip"
+              --out-dir ${runs}/perimeter-train-bad-config --expect-no-file "*"
+              -- perimeter train --set ppo.clip=0 --out ${runs}/perimeter-train-bad-config)
+  # eval works on a copy of the run (it writes eval.csv, eval.json and replays into it).
+  set(eval_dir ${runs}/perimeter-eval)
+  cs_cli_test(cli_perimeter_eval
+              --expect-output "^mean +trained size +straight +2v2 +4 "
+              --expect-output "^mean +swarm size +straight +3v3 +4 "
+              --expect-output "^greedy +trained size +straight +2v2 +4 "
+              --expect-output "^mean +radio full +straight +2v2 +4 "
+              --expect-output "^mean +radio disk:3 +straight +2v2 +4 "
+              --forbid-output "refused"
+              --out-dir ${eval_dir} --copy-from ${run}
+              --expect-file "eval.csv:csv=policy,scenario,strategy,defenders,attackers,episodes,win_rate"
+              --expect-file eval.json:json
+              --expect-file replays/eval_mean_*_2v2_ep0.json:replay=perimeter
+              -- perimeter eval ${eval_dir} --episodes 4 --sizes 3 --radios full,disk:3
+                 --replays 1 --no-sampled)
+  cs_cli_test(cli_perimeter_eval_bad_radio ${bad} --expect-stderr "^counterswarm: error: .*warp_drive"
+              --out-dir ${runs}/perimeter-eval-bad --copy-from ${run}
+              --expect-no-file "eval.*" --expect-no-file "replays/eval_*"
+              -- perimeter eval ${runs}/perimeter-eval-bad --radios warp_drive)
+  cs_cli_test(cli_perimeter_curves --expect-output "^mean-s1,mean,1,2,2,"
+              --out-dir ${runs}/perimeter-curves
+              --expect-file "summary.csv:csv=run,embedding,seed,defenders,attackers,env_steps"
+              --expect-file curves.svg:svg --expect-file curves_mean.svg:svg
+              --expect-file mean-s1.metrics.csv:metrics
+              -- perimeter curves ${runs}/perimeter/runs ${runs}/perimeter-curves)
+  cs_cli_test(cli_perimeter_curves_bad ${bad}
+              --expect-stderr "^counterswarm: error: .*no-such-runs is not a directory"
+              --out-dir ${runs}/perimeter-curves-bad --expect-no-file "*"
+              -- perimeter curves ${runs}/no-such-runs ${runs}/perimeter-curves-bad)
+  set_tests_properties(cli_perimeter_train_exists cli_perimeter_eval cli_perimeter_eval_bad_radio
+                       cli_perimeter_curves PROPERTIES FIXTURES_REQUIRED perimeter_run)
 endif()
