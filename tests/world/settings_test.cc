@@ -5,31 +5,27 @@
 
 #include <gtest/gtest.h>
 
-#include "../io/test_dir.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/world/world.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::world {
 namespace {
 
-std::filesystem::path Write(const std::filesystem::path& dir, const std::string& text) {
-  const auto path = dir / "settings.toml";
-  std::ofstream(path) << text;
-  return path;
+using testing::ErrorOf;
+
+std::filesystem::path Write(const testing::TempDir& dir, const std::string& text) {
+  return dir.Write("settings.toml", text);
 }
 
 std::string LoadError(const std::filesystem::path& path) {
-  try {
-    LoadWorldSettings(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return ErrorOf([&] { LoadWorldSettings(path); });
 }
 
 TEST(Settings, EmptyFileGivesTheDefaults) {
   counterswarm::testing::TempDir dir;
-  const WorldSettings s = LoadWorldSettings(Write(dir.path(), ""));
+  const WorldSettings s = LoadWorldSettings(Write(dir, ""));
   EXPECT_EQ(s.map.name, "blocks");
   ASSERT_EQ(s.vehicles.size(), 1u);
   EXPECT_EQ(s.vehicles[0].airframe, "generic_quad");
@@ -39,7 +35,7 @@ TEST(Settings, EmptyFileGivesTheDefaults) {
 
 TEST(Settings, ParsesVehiclesMapPhysicsAndCamera) {
   counterswarm::testing::TempDir dir;
-  const auto path = Write(dir.path(), R"(
+  const auto path = Write(dir, R"(
 seed = 5
 [map]
 name = "empty"
@@ -78,18 +74,78 @@ start_yaw_deg = 90.0
   EXPECT_NE(w.airframe(1).mass_kg, w.airframe(0).mass_kg);
 }
 
-TEST(Settings, ResolvedSettingsRoundTrip) {
+// The resolved settings a run directory records (config.toml) must read back as the same
+// settings. Every top-level key and keys of every section and of a second vehicle are set
+// away from their defaults and checked one by one: a key the writer (or Visit) drops
+// comes back as its default and fails here. (Comparing ToToml(FromToml(ToToml(s))) with
+// ToToml(s) alone cannot see a dropped key: it is missing from both sides.)
+TEST(Settings, ResolvedSettingsRoundTripKeepsEveryField) {
   WorldSettings s;
-  s.vehicles.push_back(VehicleSettings{});
-  s.vehicles[1].name = "second";
+  s.seed = 42;
+  s.threads = 3;
+  s.drone_collisions = false;
+  s.map.name = "empty";
+  s.map.seed = 9;
   s.map.num_blocks = 3;
-  const WorldSettings back = config::FromString<WorldSettings>(config::ToTomlString(s));
-  EXPECT_EQ(config::ToTomlString(back), config::ToTomlString(s));
+  s.map.ground_z_m = 0.25;
+  s.map.bounds_max_m = {90.0, 91.0, 70.0};
+  s.map.friction = 0.4;
+  s.physics.substep_s = 0.001;
+  s.physics.substeps_per_tick = 20;
+  s.physics.drag = false;
+  s.physics.wind_W = Eigen::Vector3d(1.5, -0.5, 0.25);
+  s.physics.integrator = physics::Integrator::kRk4;
+  s.physics.crash_speed_mps = 2.5;
+  s.control.takeoff_height_m = 4.5;
+  s.control.land_speed_mps = 0.3;
+  s.vehicles.push_back(VehicleSettings{});
+  VehicleSettings& v = s.vehicles[1];
+  v.name = "second";
+  v.airframe = "racer";
+  v.start_m = {1.0, 2.0, 3.0};
+  v.start_yaw_deg = 33.0;
+  v.camera.enabled = true;
+  v.camera.width = 64;
+  v.camera.pitch_deg = 12.5;
+  v.camera.offset_m = {0.2, 0.1, -0.05};
+
+  const std::string toml = config::ToTomlString(s);
+  const WorldSettings b = config::FromString<WorldSettings>(toml);
+  EXPECT_EQ(b.seed, 42u) << toml;
+  EXPECT_EQ(b.threads, 3);
+  EXPECT_FALSE(b.drone_collisions);
+  EXPECT_EQ(b.map.name, "empty");
+  EXPECT_EQ(b.map.seed, 9u);
+  EXPECT_EQ(b.map.num_blocks, 3);
+  EXPECT_DOUBLE_EQ(b.map.ground_z_m, 0.25);
+  EXPECT_EQ(b.map.bounds_max_m, (std::array<double, 3>{90.0, 91.0, 70.0}));
+  EXPECT_DOUBLE_EQ(b.map.friction, 0.4);
+  EXPECT_DOUBLE_EQ(b.physics.substep_s, 0.001);
+  EXPECT_EQ(b.physics.substeps_per_tick, 20);
+  EXPECT_FALSE(b.physics.drag);
+  EXPECT_EQ(b.physics.wind_W, Eigen::Vector3d(1.5, -0.5, 0.25));
+  EXPECT_EQ(b.physics.integrator, physics::Integrator::kRk4);
+  EXPECT_DOUBLE_EQ(b.physics.crash_speed_mps, 2.5);
+  EXPECT_DOUBLE_EQ(b.control.takeoff_height_m, 4.5);
+  EXPECT_DOUBLE_EQ(b.control.land_speed_mps, 0.3);
+  ASSERT_EQ(b.vehicles.size(), 2u);
+  EXPECT_EQ(b.vehicles[0].name, "drone0");
+  EXPECT_EQ(b.vehicles[1].name, "second");
+  EXPECT_EQ(b.vehicles[1].airframe, "racer");
+  EXPECT_EQ(b.vehicles[1].start_m, (std::array<double, 3>{1.0, 2.0, 3.0}));
+  EXPECT_DOUBLE_EQ(b.vehicles[1].start_yaw_deg, 33.0);
+  EXPECT_TRUE(b.vehicles[1].camera.enabled);
+  EXPECT_FALSE(b.vehicles[0].camera.enabled);
+  EXPECT_EQ(b.vehicles[1].camera.width, 64);
+  EXPECT_DOUBLE_EQ(b.vehicles[1].camera.pitch_deg, 12.5);
+  EXPECT_EQ(b.vehicles[1].camera.offset_m, (std::array<double, 3>{0.2, 0.1, -0.05}));
+  // And writing what was read gives the same text (nothing added or reordered).
+  EXPECT_EQ(config::ToTomlString(b), toml);
 }
 
 TEST(Settings, UnknownKeyNamesFileKeyAndLine) {
   counterswarm::testing::TempDir dir;
-  const auto path = Write(dir.path(), "seed = 1\n[map]\nname = \"blocks\"\nnum_blokcs = 3\n");
+  const auto path = Write(dir, "seed = 1\n[map]\nname = \"blocks\"\nnum_blokcs = 3\n");
   const std::string e = LoadError(path);
   EXPECT_NE(e.find(path.string() + ":4"), std::string::npos) << e;
   EXPECT_NE(e.find("map.num_blokcs"), std::string::npos) << e;
@@ -97,7 +153,7 @@ TEST(Settings, UnknownKeyNamesFileKeyAndLine) {
 
 TEST(Settings, WrongTypeNamesFileKeyAndLine) {
   counterswarm::testing::TempDir dir;
-  const auto path = Write(dir.path(),
+  const auto path = Write(dir,
                           "[[vehicles]]\nname = \"a\"\n[vehicles.camera]\nwidth = \"wide\"\n");
   const std::string e = LoadError(path);
   EXPECT_NE(e.find(path.string() + ":4"), std::string::npos) << e;
@@ -106,46 +162,43 @@ TEST(Settings, WrongTypeNamesFileKeyAndLine) {
 
 TEST(Settings, SyntaxErrorNamesFileAndLine) {
   counterswarm::testing::TempDir dir;
-  const auto path = Write(dir.path(), "seed = 1\n[map\n");
+  const auto path = Write(dir, "seed = 1\n[map\n");
   const std::string e = LoadError(path);
   EXPECT_NE(e.find(path.string() + ":2"), std::string::npos) << e;
 }
 
 TEST(Settings, OutOfRangeValuesAreErrorsNamingTheKey) {
   counterswarm::testing::TempDir dir;
-  EXPECT_NE(LoadError(Write(dir.path(), "[map]\nname = \"forest\"\n")).find("map.name"),
+  EXPECT_NE(LoadError(Write(dir, "[map]\nname = \"forest\"\n")).find("map.name"),
             std::string::npos);
-  EXPECT_NE(LoadError(Write(dir.path(), "threads = 0\n")).find("threads"), std::string::npos);
-  EXPECT_NE(LoadError(Write(dir.path(), "[[vehicles]]\n[vehicles.camera]\nfov_deg = 0.0\n"))
+  EXPECT_NE(LoadError(Write(dir, "threads = 0\n")).find("threads"), std::string::npos);
+  EXPECT_NE(LoadError(Write(dir, "[[vehicles]]\n[vehicles.camera]\nfov_deg = 0.0\n"))
                 .find("camera.fov_deg"),
             std::string::npos);
   EXPECT_NE(LoadError(dir.path() / "missing.toml").find("missing.toml"), std::string::npos);
   // A vehicle that starts inside a box or outside the bounds is an error naming it.
-  WorldSettings inside;
-  inside.map.name = "empty";
-  inside.vehicles[0].start_m = {0, 0, 500};
-  EXPECT_THROW(World{inside}, Error);
+  WorldSettings high;
+  high.map.name = "empty";
+  high.vehicles.push_back(VehicleSettings{});
+  high.vehicles[1].name = "high";
+  high.vehicles[1].start_m = {0, 5, 500};  // above map.bounds_max_m z = 80
+  const std::string out = ErrorOf([&] { World w(high); });
+  EXPECT_NE(out.find("vehicle 'high'"), std::string::npos) << out;
+  EXPECT_NE(out.find("outside the world bounds"), std::string::npos) << out;
   WorldSettings boxed;
   boxed.vehicles[0].name = "boxed";
   const physics::Scene scene = BuildMap(boxed.map);
   const physics::Box& b0 = scene.boxes.at(0);
   boxed.vehicles[0].start_m = {0.5 * (b0.min_W.x() + b0.max_W.x()), 0.5 * (b0.min_W.y() + b0.max_W.y()), 0};
-  try {
-    World w(boxed);
-    FAIL() << "expected an error";
-  } catch (const Error& err) {
-    EXPECT_NE(std::string(err.what()).find("'boxed'"), std::string::npos) << err.what();
-    EXPECT_NE(std::string(err.what()).find("box 0"), std::string::npos) << err.what();
-  }
+  const std::string in_box = ErrorOf([&] { World w(boxed); });
+  EXPECT_NE(in_box.find("vehicle 'boxed'"), std::string::npos) << in_box;
+  EXPECT_NE(in_box.find("box 0"), std::string::npos) << in_box;
   // An unknown airframe is reported when the world is built, listing the known ones.
   WorldSettings s;
   s.vehicles[0].airframe = "blimp";
-  try {
-    World w(s);
-    FAIL() << "expected an error";
-  } catch (const Error& err) {
-    EXPECT_NE(std::string(err.what()).find("blimp"), std::string::npos) << err.what();
-  }
+  const std::string airframe = ErrorOf([&] { World w(s); });
+  EXPECT_NE(airframe.find("blimp"), std::string::npos) << airframe;
+  EXPECT_NE(airframe.find("generic_quad"), std::string::npos) << airframe;
 }
 
 }  // namespace
