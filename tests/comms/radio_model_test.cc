@@ -350,7 +350,12 @@ TEST(LinkDraw, UniformsAreInOpenUnitIntervalAndIndependentOfOrder) {
   EXPECT_LT(UniformHi(~0ull), 1.0);
   EXPECT_GT(UniformLo(0), 0.0);
   EXPECT_LT(UniformLo(~0ull), 1.0);
-  EXPECT_EQ(LinkBits(5, 1, 2), LinkBits(5, 1, 2));
+  // Pinned bits, computed independently (splitmix64 finalizer, link_draw.h): a pair's draw
+  // is a fixed function of (round key, a, b, salt), the same in every build and every call,
+  // which replays and the spatial-hash == brute-force property rely on.
+  EXPECT_EQ(LinkBits(5, 1, 2), 0x4aa0d329b3c841c5ull);
+  EXPECT_EQ(LinkBits(5, 2, 1), 0xa4346491f03be5eaull);
+  EXPECT_EQ(LinkBits(5, 1, 2, 1), 0xf5fb33d8d517baa8ull);
   EXPECT_NE(LinkBits(5, 1, 2), LinkBits(5, 2, 1));
   EXPECT_NE(LinkBits(5, 1, 2), LinkBits(6, 1, 2));
   EXPECT_NE(LinkBits(5, 1, 2, 0), LinkBits(5, 1, 2, 1));
