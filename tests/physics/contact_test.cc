@@ -144,17 +144,53 @@ TEST(Contact, LeavingWorldBoundsIsReportedAndClamped) {
   EXPECT_LE(s.p_WB.x(), 10.0);
 }
 
-TEST(Contact, FrictionStopsSliding) {
+// Sliding on the ground under Coulomb friction (contact.h): every substep gravity presses
+// the vehicle into the ground, the contact removes that normal velocity g·h and the
+// tangential speed loses μ·g·h with it. So the body decelerates at exactly μ·g (0.6 · 9.81
+// = 5.886 m/s²) until its speed drops below rest_speed_mps; there it settles (landed,
+// velocity zeroed) and stays put. Drag is off so that friction alone slows it down.
+TEST(Contact, FrictionDeceleratesAtMuGAndStops) {
   const QuadrotorParams p = GenericQuad();
   Scene scene;
   PhysicsParams phys;
-  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 0.3), 0);
+  phys.drag = false;
+  const double rest_z = scene.ground_z + p.ground_clearance_m;
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, rest_z), 0);  // touching the ground
   s.motor = {0, 0, 0, 0};
-  s.v_WB = Eigen::Vector3d(2.0, 0, 0);
-  Fly(p, scene, phys, All(0), 3.0, &s);
+  const double v0 = 2.0;
+  s.v_WB = Eigen::Vector3d(v0, 0, 0);
+  const double mu_g = scene.material.friction * p.gravity;
+  ASSERT_GT(mu_g, 5.0);
+
+  // 0.1 s of sliding: v = v0 − μ g t, x ≈ v0 t − ½ μ g t².
+  Fly(p, scene, phys, All(0), 0.1, &s);
+  EXPECT_FALSE(s.landed);
+  EXPECT_NEAR(s.v_WB.x(), v0 - mu_g * 0.1, 1e-6);
+  EXPECT_NEAR(s.v_WB.y(), 0.0, 1e-12);
+  EXPECT_NEAR(s.v_WB.z(), 0.0, 1e-12);
+  EXPECT_NEAR(s.p_WB.x(), v0 * 0.1 - 0.5 * mu_g * 0.01, 1e-3);
+  EXPECT_NEAR(s.p_WB.z(), rest_z, 1e-6);
+
+  // It comes to rest when the speed falls below rest_speed_mps: at t = (v0 − v_rest) / μg,
+  // after sliding (v0² − v_rest²) / 2μg.
+  const double v_rest = phys.rest_speed_mps;
+  double t = 0.1;
+  while (!s.landed && t < 1.0) {
+    Fly(p, scene, phys, All(0), phys.substep_s, &s);
+    t += phys.substep_s;
+  }
+  ASSERT_TRUE(s.landed) << "still sliding at " << s.v_WB.x() << " m/s after " << t << " s";
+  EXPECT_NEAR(t, (v0 - v_rest) / mu_g, 2 * phys.substep_s);
+  EXPECT_NEAR(s.p_WB.x(), (v0 * v0 - v_rest * v_rest) / (2 * mu_g), 5e-3);
+  EXPECT_EQ(s.v_WB, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(s.crashed);
+
+  // At rest it stays exactly where it stopped.
+  const Eigen::Vector3d stopped = s.p_WB;
+  Fly(p, scene, phys, All(0), 2.0, &s);
   EXPECT_TRUE(s.landed);
-  EXPECT_GT(s.p_WB.x(), 0.3);
-  EXPECT_LT(s.p_WB.x(), 6.0);
+  EXPECT_EQ(s.p_WB, stopped);
+  EXPECT_EQ(s.v_WB, Eigen::Vector3d::Zero());
 }
 
 }  // namespace
