@@ -255,7 +255,17 @@ TEST(PerimeterArenaDeathTest, StepAfterTheEndAborts) {
 // pins the diagnosis of the "flee" collapse (docs/ppo.md): fleeing is never favoured by the
 // arena itself, only by a learner that trusts a bootstrapped critic.
 TEST(PerimeterArena, DriftingTowardTheAttackersPaysAndFleeingDoesNot) {
-  auto mean_team_reward = [](float bias, double* interdictions) {
+  // Per episode: its length, whether it ended in a loss, its team reward, and the length
+  // the spawn geometry predicts when nobody is interdicted: straight attackers close in at
+  // one step (max_speed · dt) per tick, so the episode ends at the first tick on which the
+  // attacker that spawned closest to the centre is within the region radius R:
+  // T = ceil((min_j |a_j| − R) / step).
+  struct Episode {
+    int ticks = 0, predicted_ticks = 0;
+    bool loss = false;
+    double team_reward = 0;
+  };
+  auto mean_team_reward = [](float bias, double* interdictions, std::vector<Episode>* log) {
     const PerimeterConfig c;
     PerimeterArena arena(c);
     Rng spawn(7), noise(9);
@@ -264,25 +274,63 @@ TEST(PerimeterArena, DriftingTowardTheAttackersPaysAndFleeingDoesNot) {
     const int episodes = 200;
     for (int e = 0; e < episodes; ++e) {
       arena.Reset(spawn);
+      double nearest = 1e9;
+      for (int j = 0; j < c.num_attackers; ++j)
+        nearest = std::min(nearest, std::hypot(double{arena.attacker_x()[j]},
+                                               double{arena.attacker_y()[j]}));
+      Episode ep;
+      ep.predicted_ticks =
+          static_cast<int>(std::ceil((nearest - c.RegionRadius()) / c.StepLength()));
       while (!arena.done()) {
         for (auto& a : actions) a = static_cast<float>(0.6 * noise.Normal());
         for (int i = 0; i < c.num_defenders; ++i) actions[2 * i] += bias;
-        hits += arena.Step(actions.data()).interdictions;
+        const StepResult r = arena.Step(actions.data());
+        hits += r.interdictions;
+        ep.loss = r.loss;
       }
-      team += arena.episode_team_reward();
+      ep.ticks = arena.tick();
+      ep.team_reward = arena.episode_team_reward();
+      team += ep.team_reward;
+      log->push_back(ep);
     }
     *interdictions = hits / episodes;
     return team / episodes;
   };
   double toward_hits = 0, still_hits = 0, away_hits = 0;
-  const double toward = mean_team_reward(0.3f, &toward_hits);
-  const double still = mean_team_reward(0.f, &still_hits);
-  const double away = mean_team_reward(-0.3f, &away_hits);
+  std::vector<Episode> toward_log, still_log, away_log;
+  const double toward = mean_team_reward(0.3f, &toward_hits, &toward_log);
+  const double still = mean_team_reward(0.f, &still_hits, &still_log);
+  const double away = mean_team_reward(-0.3f, &away_hits, &away_log);
   EXPECT_GT(toward, still + 300) << toward << " vs " << still;
   EXPECT_GE(still, away);
   EXPECT_GT(toward_hits, 3 * still_hits + 1);
   EXPECT_EQ(away_hits, 0);
-  EXPECT_NEAR(away, -1007.4, 1.0);  // loss + ≈ 150 tick costs, as in a collapsed run
+
+  // Fleeing defenders never interdict, so every episode is a loss at the tick the spawn
+  // geometry predicts (±1 tick of float rounding), and its team reward follows from the
+  // reward rules alone: D · (loss + tick · T).
+  const PerimeterConfig c;
+  const double D = c.num_defenders;
+  ASSERT_EQ(away_log.size(), 200u);
+  double predicted_mean = 0;
+  for (size_t e = 0; e < away_log.size(); ++e) {
+    const Episode& ep = away_log[e];
+    EXPECT_TRUE(ep.loss) << "episode " << e;
+    EXPECT_NEAR(ep.ticks, ep.predicted_ticks, 1) << "episode " << e;
+    EXPECT_NEAR(ep.team_reward, D * (c.rewards.loss + c.rewards.tick * ep.ticks), 1e-3)
+        << "episode " << e;
+    predicted_mean += D * (c.rewards.loss + c.rewards.tick * ep.predicted_ticks);
+  }
+  predicted_mean /= static_cast<double>(away_log.size());
+  EXPECT_NEAR(away, predicted_mean, D * -c.rewards.tick * 1.0);
+  // The attackers' spawn disc (radius √N m around (20, 0)) bounds every length, so the mean
+  // lies within D·(loss + tick·T) for T in [(20 − √10 − 3)/0.1, (20 + √10 − 3)/0.1] ticks:
+  // a loss plus ≈ 150 tick costs, as in a collapsed run (≈ −1007).
+  const double centre = c.EffectiveSpawnDistance(), rd = c.SpawnRadius(c.num_attackers);
+  const double t_min = (centre - rd - c.RegionRadius()) / c.StepLength();
+  const double t_max = (centre + rd - c.RegionRadius()) / c.StepLength();
+  EXPECT_LE(away, D * (c.rewards.loss + c.rewards.tick * t_min));
+  EXPECT_GE(away, D * (c.rewards.loss + c.rewards.tick * (t_max + 1)));
 }
 
 TEST(PerimeterArena, SpawnDensityIsConstantAcrossN) {
