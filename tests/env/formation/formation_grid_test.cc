@@ -1,7 +1,10 @@
 #include "counterswarm/env/formation/formation_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -83,6 +86,101 @@ TEST(FormationGrid, NonConvergedCountedSeparately) {
   EXPECT_EQ(lines, 7);
   EXPECT_EQ(csv.rfind("model,agents,trials,converged,not_converged,", 0), 0u);
   EXPECT_NE(csv.find("\ndisk:3,20,4,0,4,nan,nan,nan,3,"), std::string::npos);
+}
+
+// A cell in which some trials converge and some do not: max_rounds is set between the
+// fastest and the slowest trial. Each statistic must come from the right trials (rounds:
+// converged ones only; rounds_capped_mean: all, the others counted as max_rounds; the
+// residual split by outcome), and the CSV row must carry them in the documented columns.
+TEST(FormationGrid, MixedCellSplitsConvergedFromNotConverged) {
+  GridSpec g;
+  g.radios = comms::ParseRadioSpecList("full");
+  g.agents = {20};
+  g.trials = 8;
+  g.seed = 5;
+  FormationConfig c = g.base;
+  c.agents = 20;
+  c.radio = g.radios[0];
+  // Rounds each trial needs without a tight cap.
+  std::vector<int> needed;
+  for (int t = 0; t < g.trials; ++t) {
+    const FormationResult r = FormationSim(c, TrialSeed(g.seed, 20, t)).Run();
+    ASSERT_TRUE(r.converged) << "trial " << t;
+    needed.push_back(r.rounds);
+  }
+  std::vector<int> sorted = needed;
+  std::sort(sorted.begin(), sorted.end());
+  const int cap = sorted[g.trials / 2 - 1];
+  ASSERT_LT(cap, sorted.back()) << "every trial needs the same rounds: no mixed cell";
+  g.base.max_rounds = cap;
+  c.max_rounds = cap;
+
+  // What the cell must report, from the trials run one by one under the cap.
+  int converged = 0;
+  std::vector<double> rounds, capped, ols_c, ols_nc;
+  for (int t = 0; t < g.trials; ++t) {
+    const FormationResult r = FormationSim(c, TrialSeed(g.seed, 20, t)).Run();
+    EXPECT_EQ(r.converged, needed[t] <= cap) << "trial " << t;
+    converged += r.converged;
+    if (r.converged) rounds.push_back(r.rounds);
+    capped.push_back(r.converged ? r.rounds : cap);
+    (r.converged ? ols_c : ols_nc).push_back(r.ols_residual);
+  }
+  ASSERT_GT(converged, 0);
+  ASSERT_LT(converged, g.trials);
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+
+  const auto cells = RunGrid(g, nullptr);
+  ASSERT_EQ(cells.size(), 1u);
+  const CellStats& cell = cells[0];
+  EXPECT_EQ(cell.trials, g.trials);
+  EXPECT_EQ(cell.converged, converged);
+  EXPECT_EQ(cell.not_converged, g.trials - converged);
+  EXPECT_EQ(cell.rounds.count, converged);
+  EXPECT_DOUBLE_EQ(cell.rounds.mean, Summarize(rounds).mean);
+  EXPECT_DOUBLE_EQ(cell.rounds.median, Summarize(rounds).median);
+  EXPECT_DOUBLE_EQ(cell.rounds_capped_mean, mean(capped));
+  EXPECT_GE(cell.rounds_capped_mean, cell.rounds.mean);  // capped trials count as max_rounds
+  EXPECT_DOUBLE_EQ(cell.ols_residual_converged_mean, mean(ols_c));
+  EXPECT_DOUBLE_EQ(cell.ols_residual_not_converged_mean, mean(ols_nc));
+
+  // The CSV row, column by column (by header name).
+  std::istringstream in(GridCsv(cells));
+  std::string header, row, extra;
+  ASSERT_TRUE(std::getline(in, header));
+  ASSERT_TRUE(std::getline(in, row));
+  EXPECT_FALSE(std::getline(in, extra));
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    std::string f;
+    while (std::getline(ss, f, ',')) out.push_back(f);
+    return out;
+  };
+  const auto names = split(header), values = split(row);
+  ASSERT_EQ(names.size(), values.size());
+  auto column = [&](const std::string& name) -> std::string {
+    for (size_t k = 0; k < names.size(); ++k)
+      if (names[k] == name) return values[k];
+    ADD_FAILURE() << "no column " << name << " in " << header;
+    return "";
+  };
+  auto number = [&](const std::string& name) { return std::stod(column(name)); };
+  EXPECT_EQ(column("model"), "full");
+  EXPECT_EQ(column("agents"), "20");
+  EXPECT_EQ(column("trials"), "8");
+  EXPECT_EQ(column("converged"), std::to_string(converged));
+  EXPECT_EQ(column("not_converged"), std::to_string(g.trials - converged));
+  EXPECT_NEAR(number("rounds_mean"), Summarize(rounds).mean, 1e-6);
+  EXPECT_NEAR(number("rounds_median"), Summarize(rounds).median, 1e-6);
+  EXPECT_NEAR(number("rounds_capped_mean"), mean(capped), 1e-6);
+  EXPECT_NEAR(number("ols_residual_converged_mean"), mean(ols_c), 1e-6 * (1 + mean(ols_c)));
+  EXPECT_NEAR(number("ols_residual_not_converged_mean"), mean(ols_nc),
+              1e-6 * (1 + mean(ols_nc)));
 }
 
 TEST(FormationGrid, BadInput) {
