@@ -7,12 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "../../io/test_dir.h"
 #include "counterswarm/baselines/perimeter_baselines.h"
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/metrics_csv.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::rl::ppo {
 namespace {
@@ -111,13 +112,113 @@ TEST(PerimeterPpo, SameSeedGivesIdenticalRolloutsAndUpdates) {
   EXPECT_EQ(a.agent_steps(), 2 * 16 * 32 * 2);
 }
 
-TEST(PerimeterPpo, CentralizedCriticRuns) {
+// The centralized critic's input (perimeter_ppo.h, CentralizedInput): team means of the
+// defenders' own positions, the live fraction of attacker slots, the nearest and the mean
+// live attacker distance to the region centre -- the same row for every defender of an
+// env, whatever frame the observation is in.
+TEST(CentralizedInput, MatchesHandComputedTeamFeatures) {
+  // One env, two defenders at (1, 0) and (3, 0); three attacker slots: live at (4, 3)
+  // (5 from the centre) and (0, 2) (2 from it), and a dead one at (10, 0).
+  const float att[3][2] = {{4, 3}, {0, 2}, {10, 0}};
+  const float self[2][2] = {{1, 0}, {3, 0}};
+  auto make = [&](bool absolute) {
+    nn::SetBatch b;
+    b.self = torch::tensor({self[0][0], self[0][1], self[1][0], self[1][1]}).view({2, 2});
+    b.mates = torch::zeros({2, 1, 2});
+    b.mate_mask = torch::ones({2, 1});
+    b.foes = torch::zeros({2, 3, 3});
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        b.foes[i][j][0] = att[j][0] - (absolute ? 0.f : self[i][0]);
+        b.foes[i][j][1] = att[j][1] - (absolute ? 0.f : self[i][1]);
+      }
+    }
+    b.foe_mask = torch::tensor({1.f, 1.f, 0.f, 1.f, 1.f, 0.f}).view({2, 3});
+    return b;
+  };
+  for (bool absolute : {false, true}) {
+    const auto x = CentralizedInput(make(absolute), 1, 2, absolute);
+    ASSERT_EQ(x.size(0), 2);
+    ASSERT_EQ(x.size(1), 2 + 3);
+    const float want[5] = {2.f, 0.f, 2.f / 3.f, 2.f, 3.5f};  // centroid, live, nearest, mean
+    for (int row = 0; row < 2; ++row) {
+      for (int k = 0; k < 5; ++k) {
+        EXPECT_NEAR(x[row][k].item<float>(), want[k], 1e-5)
+            << "row " << row << " feature " << k << (absolute ? " (absolute)" : " (relative)");
+      }
+    }
+  }
+}
+
+// With ppo.centralized_critic the critic reads the global features (its value changes
+// with them) and the actor does not; training with it differs from training without it.
+TEST(PerimeterPpo, CentralizedCriticReadsTheGlobalViewOnly) {
   auto c = TinyConfig("mean");
   c.ppo.centralized_critic = true;
   PerimeterPpo p(c);
+  const auto spec = env::perimeter::MakeSpec(c.env);
+  ASSERT_EQ(p.model()->critic_extra_dim(), CentralizedDim(spec));
+  ASSERT_EQ(CentralizedDim(spec), spec.self_dim + 3);
+
+  {
+    torch::NoGradGuard no_grad;
+    torch::manual_seed(3);
+    auto obs = ObsTensors::Zeros(4, spec);
+    obs.self.copy_(torch::randn(obs.self.sizes()));
+    obs.foes.copy_(torch::randn(obs.foes.sizes()));
+    obs.foe_mask.fill_(1.f);
+    obs.mate_mask.fill_(1.f);
+    const auto extra = torch::randn({4, CentralizedDim(spec)});
+    const auto v1 = p.model()->Value(obs.Batch(), extra);
+    const auto v2 = p.model()->Value(obs.Batch(), extra + 1.f);
+    EXPECT_GT((v1 - v2).abs().max().item<double>(), 1e-4) << "the critic ignores its global input";
+    const auto [mu1, va] = p.model()->MeanAndValue(obs.Batch(), extra);
+    const auto [mu2, vb] = p.model()->MeanAndValue(obs.Batch(), extra + 1.f);
+    EXPECT_TRUE(torch::equal(mu1, mu2)) << "the actor must not see the critic's global input";
+    EXPECT_TRUE(torch::equal(va, v1));
+    EXPECT_TRUE(torch::equal(vb, v2));
+  }
+
+  auto d = c;
+  d.ppo.centralized_critic = false;
+  PerimeterPpo decentralized(d);
+  EXPECT_EQ(decentralized.model()->critic_extra_dim(), 0);
   const auto st = p.Iterate();
+  decentralized.Iterate();
   EXPECT_TRUE(std::isfinite(st.value_loss));
   EXPECT_TRUE(std::isfinite(st.policy_loss));
+  EXPECT_NE(p.ParameterChecksum(), decentralized.ParameterChecksum());
+}
+
+// ppo.normalize_advantages: per minibatch, (A − mean) / (sample std + 1e-8).
+TEST(NormalizeAdvantages, ZeroMeanUnitSampleStd) {
+  const auto a = torch::tensor({1.f, 2.f, 3.f, 4.f});
+  const auto n = NormalizeAdvantages(a);
+  const double sd = std::sqrt(5.0 / 3.0);  // unbiased: Σ(x − 2.5)² / (4 − 1) = 5/3
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(n[i].item<double>(), (i + 1 - 2.5) / sd, 1e-6) << i;
+  EXPECT_NEAR(n.mean().item<double>(), 0.0, 1e-6);
+  EXPECT_NEAR(n.std().item<double>(), 1.0, 1e-6);
+  // Invariant to shifting and scaling the advantages (up to the 1e-8).
+  EXPECT_TRUE(torch::allclose(NormalizeAdvantages(a * 100.f - 7.f), n, 1e-5, 1e-6));
+  // A constant batch becomes zeros (finite), a single sample is left as it is.
+  const auto flat = NormalizeAdvantages(torch::full({5}, 3.f));
+  EXPECT_EQ(flat.abs().max().item<float>(), 0.f);
+  EXPECT_EQ(NormalizeAdvantages(torch::tensor({2.5f})).item<float>(), 2.5f);
+  // Bit for bit the arithmetic of the update (training results stay identical).
+  torch::manual_seed(1);
+  const auto r = torch::randn({257}) * 3.f + 1.f;
+  EXPECT_TRUE(torch::equal(NormalizeAdvantages(r), (r - r.mean()) / (r.std() + 1e-8)));
+}
+
+TEST(PerimeterPpo, AdvantageNormalisationIsAppliedInTheUpdate) {
+  auto on = TinyConfig("mean", 4), off = TinyConfig("mean", 4);
+  off.ppo.normalize_advantages = false;
+  PerimeterPpo a(on), b(off);
+  EXPECT_EQ(a.ParameterChecksum(), b.ParameterChecksum());
+  a.Iterate();
+  b.Iterate();
+  EXPECT_EQ(a.EnvStateHash(), b.EnvStateHash());  // same rollout ...
+  EXPECT_NE(a.ParameterChecksum(), b.ParameterChecksum());  // ... another update
 }
 
 TEST(PerimeterPpo, CheckpointRoundTripRestoresModelOptimizerAndCounters) {
@@ -141,14 +242,10 @@ TEST(PerimeterPpo, CheckpointRoundTripRestoresModelOptimizerAndCounters) {
 TEST(PerimeterPpo, CheckpointWithAnotherEmbeddingIsAClearError) {
   PerimeterPpo mean(TinyConfig("mean"));
   PerimeterPpo attention(TinyConfig("attention"));
-  try {
-    attention.LoadCheckpointBytes(mean.CheckpointBytes());
-    FAIL() << "loaded a mean checkpoint into an attention trainer";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("'mean' embedding but 'attention' was requested"), std::string::npos)
-        << msg;
-  }
+  const std::string msg =
+      testing::ErrorOf([&] { attention.LoadCheckpointBytes(mean.CheckpointBytes()); });
+  EXPECT_NE(msg.find("'mean' embedding but 'attention' was requested"), std::string::npos)
+      << msg;
   EXPECT_THROW(attention.LoadCheckpointBytes("not a checkpoint"), Error);
   auto wider = TinyConfig("mean");
   wider.model.embedding.hidden = 48;
@@ -166,12 +263,9 @@ TEST(LearnedPolicy, ConcatRefusesAnotherSwarmSizeAndSetEmbeddingsRun) {
     bigger.num_defenders = 5;
     bigger.num_attackers = 7;
     if (kind == "concat") {
-      try {
-        baselines::EvaluatePolicy(bigger, 1, 1, policy.AsPolicy());
-        FAIL() << "concat ran at another swarm size";
-      } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("not quantity invariant"), std::string::npos);
-      }
+      const std::string msg = testing::ErrorOf(
+          [&] { baselines::EvaluatePolicy(bigger, 1, 1, policy.AsPolicy()); });
+      EXPECT_NE(msg.find("not quantity invariant"), std::string::npos) << msg;
     } else {
       const auto r = baselines::EvaluatePolicy(bigger, 1, 1, policy.AsPolicy());
       EXPECT_EQ(r.episodes, 1);
@@ -243,13 +337,8 @@ TEST(Train, BadConfigIsAClearError) {
   c = TinyConfig("mean");
   c.model.share_embedding = true;
   c.ppo.centralized_critic = true;
-  try {
-    PerimeterPpo p(c);
-    ADD_FAILURE() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("set ppo.centralized_critic = false"), std::string::npos)
-        << e.what();
-  }
+  const std::string msg = testing::ErrorOf([&] { PerimeterPpo p(c); });
+  EXPECT_NE(msg.find("set ppo.centralized_critic = false"), std::string::npos) << msg;
   c.ppo.centralized_critic = false;
   EXPECT_NO_THROW(PerimeterPpo p(c));
 }

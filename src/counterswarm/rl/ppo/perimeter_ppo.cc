@@ -341,9 +341,7 @@ void PerimeterPpo::Update(IterationStats* stats) {
       const auto mb = flat.Index(idx);
       const auto mb_extra = central ? extra_flat.index_select(0, idx) : torch::Tensor();
       auto mb_adv = adv.index_select(0, idx);
-      if (p.normalize_advantages && mb_adv.size(0) > 1) {
-        mb_adv = (mb_adv - mb_adv.mean()) / (mb_adv.std() + 1e-8);
-      }
+      if (p.normalize_advantages) mb_adv = NormalizeAdvantages(mb_adv);
       auto [mean, value] = model_->MeanAndValue(mb, mb_extra);
       const auto new_logp = model_->LogProb(mean, act_flat.index_select(0, idx));
       const auto loss =

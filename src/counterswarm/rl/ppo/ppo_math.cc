@@ -20,6 +20,11 @@ void ComputeGae(const float* rewards, const float* values, const float* dones,
   }
 }
 
+torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages) {
+  if (advantages.size(0) < 2) return advantages;
+  return (advantages - advantages.mean()) / (advantages.std() + 1e-8);
+}
+
 PpoLoss PpoLossTerms(const torch::Tensor& new_logp, const torch::Tensor& old_logp,
                      const torch::Tensor& advantages, const torch::Tensor& values,
                      const torch::Tensor& old_values, const torch::Tensor& returns,

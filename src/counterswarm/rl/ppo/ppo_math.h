@@ -18,6 +18,12 @@ void ComputeGae(const float* rewards, const float* values, const float* dones,
                 const float* last_values, int64_t steps, int64_t agents, double gamma,
                 double lambda, float* advantages, float* returns);
 
+/// Advantage normalisation of one minibatch (ppo.normalize_advantages): zero mean and unit
+/// sample standard deviation, (A − mean(A)) / (std(A) + 1e-8), with torch's unbiased std
+/// (n − 1). The 1e-8 keeps a constant batch finite (it becomes all zeros). A batch of fewer
+/// than two samples has no spread and is returned unchanged.
+torch::Tensor NormalizeAdvantages(const torch::Tensor& advantages);
+
 /// Loss terms of one PPO minibatch.
 struct PpoLoss {
   torch::Tensor total;   // policy + value_coef·value − entropy_coef·entropy (scalar, has grad)
