@@ -4,7 +4,7 @@
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/io/atomic_file.h"
-#include "test_dir.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::io {
 namespace {

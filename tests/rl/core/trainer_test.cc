@@ -9,7 +9,7 @@
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/io/atomic_file.h"
-#include "../../io/test_dir.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::rl {
 namespace {

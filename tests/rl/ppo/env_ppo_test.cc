@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../io/test_dir.h"
+#include "support/temp_dir.h"
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/metrics_csv.h"

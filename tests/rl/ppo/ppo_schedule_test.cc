@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "../../io/test_dir.h"
+#include "support/temp_dir.h"
 #include "counterswarm/io/metrics_csv.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
