@@ -11,8 +11,9 @@ namespace {
 TEST(RunDir, WritesConfigAndMeta) {
   testing::TempDir dir;
   RunDir run(dir.path() / "run", "seed = 1\n", "counterswarm fly --seed 1");
-  EXPECT_TRUE(std::filesystem::is_directory(run.checkpoints()));
-  EXPECT_TRUE(std::filesystem::is_directory(run.replays()));
+  // Only what is written: no empty checkpoints/ or replays/ (they come with their files).
+  EXPECT_FALSE(std::filesystem::exists(run.checkpoints()));
+  EXPECT_FALSE(std::filesystem::exists(run.replays()));
   EXPECT_EQ(ReadFile(run.root() / "config.toml"), "seed = 1\n");
   run.Finish({{"crashes", 0}});
   const auto meta = nlohmann::json::parse(ReadFile(run.root() / "meta.json"));

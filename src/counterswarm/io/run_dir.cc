@@ -37,8 +37,8 @@ RunDir::RunDir(const std::filesystem::path& root, const std::string& resolved_co
   std::error_code ec;
   std::filesystem::create_directories(root_, ec);
   ThrowUnless(!ec, "cannot create run directory '{}': {}", root_.string(), ec.message());
-  std::filesystem::create_directories(checkpoints(), ec);
-  std::filesystem::create_directories(replays(), ec);
+  // checkpoints/ and replays/ appear with their first file (AtomicWriteFile creates parents):
+  // a run directory holds only what was written.
   AtomicWriteFile(root_ / "config.toml", resolved_config_toml);
   char host[256] = "unknown";
   gethostname(host, sizeof(host) - 1);

@@ -13,6 +13,7 @@ namespace counterswarm::io {
 class RunDir {
  public:
   /// Creates (or reopens, for --resume) `root`, writes config.toml and meta.json atomically.
+  /// checkpoints/ and replays/ are created by the first file written into them.
   /// `command_line` is recorded verbatim.
   RunDir(const std::filesystem::path& root, const std::string& resolved_config_toml,
          const std::string& command_line);
