@@ -1,7 +1,7 @@
 // `counterswarm perimeter train` and `counterswarm perimeter eval`: parameter-sharing PPO
 // defenders for the N-vs-N perimeter arena (issue 3; docs/ppo.md).
 //
-//   counterswarm perimeter train --embedding attention --defenders 10 --attackers 10 \
+//   counterswarm perimeter train --embedding attention --defenders 10 --attackers 10
 //       --steps 400000 --seed 1 --out runs/perimeter-attention-s1 [--config F] [--set k=v]
 //   counterswarm perimeter eval runs/perimeter-attention-s1 [--episodes 100 --seed 12345]
 #include "command.h"
@@ -163,15 +163,15 @@ void RunEval(EvalOptions o) {
   };
   std::vector<Scenario> scenarios;
   for (const char* s : {"straight", "spread", "swerve"}) {
-    scenarios.push_back({"trained size", s, d0, a0});
+    scenarios.push_back({"trained size", s, d0, a0, ""});
   }
   for (int n : o.sizes) {
     if (n == d0 && n == a0) continue;
-    scenarios.push_back({"swarm size", "straight", n, n});
+    scenarios.push_back({"swarm size", "straight", n, n, ""});
   }
-  scenarios.push_back({"unequal", "straight", d0, std::max(1, a0 / 2)});
-  scenarios.push_back({"unequal", "straight", d0, 2 * a0});
-  scenarios.push_back({"unequal", "straight", 2 * d0, a0});
+  scenarios.push_back({"unequal", "straight", d0, std::max(1, a0 / 2), ""});
+  scenarios.push_back({"unequal", "straight", d0, 2 * a0, ""});
+  scenarios.push_back({"unequal", "straight", 2 * d0, a0, ""});
   for (const auto& spec : o.radios) {
     comms::ParseRadioSpec(spec);  // bad specs fail here, before any episode runs
     scenarios.push_back({"radio " + spec, "straight", d0, a0, spec});

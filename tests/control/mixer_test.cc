@@ -41,7 +41,9 @@ TEST(Mixer, MixedTorqueHasTheCommandedSignInPhysics) {
     physics::RotorWrench(p, c.u, &F, &tau);
     EXPECT_GT(tau[axis], 0) << axis;
     for (int other = 0; other < 3; ++other) {
-      if (other != axis) EXPECT_NEAR(tau[other], 0, 1e-12) << axis << " " << other;
+      if (other != axis) {
+        EXPECT_NEAR(tau[other], 0, 1e-12) << axis << " " << other;
+      }
     }
     EXPECT_NEAR(F.z(), 4 * 0.5 * p.rotors[0].max_thrust_n, 1e-9);  // collective unchanged
   }

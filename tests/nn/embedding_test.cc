@@ -131,7 +131,9 @@ TEST_P(SetEmbeddingTest, EdgeCasesAreFiniteWithFiniteGradients) {
     EXPECT_TRUE(torch::isfinite(y).all().item<bool>()) << "mates " << mates;
     y.sum().backward();
     for (const auto& p : e->parameters()) {
-      if (p.grad().defined()) EXPECT_TRUE(torch::isfinite(p.grad()).all().item<bool>());
+      if (p.grad().defined()) {
+        EXPECT_TRUE(torch::isfinite(p.grad()).all().item<bool>());
+      }
     }
   }
 }

@@ -111,7 +111,8 @@ TEST(FlySession, ConfigErrorsNameTheKey) {
 TEST(FlySession, CommittedFlyDefaultMatchesTheBuiltInDefaults) {
   const FlyConfig file =
       config::FromFile<FlyConfig>(std::string(CS_SOURCE_DIR) + "/configs/fly-default.toml");
-  EXPECT_EQ(config::ToTomlString(file), config::ToTomlString(FlyConfig{}));
+  FlyConfig defaults;  // named: a FlyConfig{} temporary trips g++ 12's -Wmaybe-uninitialized
+  EXPECT_EQ(config::ToTomlString(file), config::ToTomlString(defaults));
 }
 
 }  // namespace

@@ -20,7 +20,10 @@ void AtomicWriteFile(const std::filesystem::path& path, std::string_view bytes) 
   fs::create_directories(dir, ec);
   ThrowUnless(!ec, "cannot create directory '{}': {}", dir.string(), ec.message());
 
-  std::string tmpl = (dir / ("." + path.filename().string() + ".tmpXXXXXX")).string();
+  // Built with append, not "." + string&&: g++ 12 warns falsely on the latter (-Wrestrict).
+  std::string name = ".";
+  name.append(path.filename().string()).append(".tmpXXXXXX");
+  std::string tmpl = (dir / name).string();
   const int fd = mkstemp(tmpl.data());
   ThrowUnless(fd >= 0, "cannot create temporary file for '{}': {}", path.string(),
               std::strerror(errno));

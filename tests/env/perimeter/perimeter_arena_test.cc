@@ -626,7 +626,9 @@ TEST(PerimeterRadio, DiskRadioHearsOnlyWithinRange) {
       const bool in_range = std::abs(px[i] - px[j]) <= 3.0f;
       EXPECT_EQ(o.mate_mask[i * 4 + s], in_range ? 1.f : 0.f) << i << "<-" << j;
       EXPECT_EQ(a.Heard(i, j), in_range);
-      if (in_range) EXPECT_FLOAT_EQ(o.mates[(i * 4 + s) * 2], (px[j] - px[i]) / 20.f);
+      if (in_range) {
+        EXPECT_FLOAT_EQ(o.mates[(i * 4 + s) * 2], (px[j] - px[i]) / 20.f);
+      }
       ++s;
     }
   }
