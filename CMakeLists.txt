@@ -38,17 +38,15 @@ add_compile_definitions(
   COUNTERSWARM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Layers, bottom to top (DESIGN.md §2). A module may link only modules listed before it.
-foreach(module common math io physics control world comms env baselines)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/counterswarm/${module}/CMakeLists.txt)
-    add_subdirectory(src/counterswarm/${module})
-  endif()
-endforeach()
+# Adding a module = one name here (src/counterswarm/<name>/ and tests/<name>/ must exist);
+# a listed folder that is missing, or a module folder not listed, is a configure error.
+set(COUNTERSWARM_MODULES common math io physics control world comms env baselines)
+# The modules that link libtorch; built only with COUNTERSWARM_WITH_TORCH.
+set(COUNTERSWARM_TORCH_MODULES nn rl)
 if(COUNTERSWARM_WITH_TORCH)
-  foreach(module nn rl)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/counterswarm/${module}/CMakeLists.txt)
-      add_subdirectory(src/counterswarm/${module})
-    endif()
-  endforeach()
+  cs_add_modules(BASE src/counterswarm ${COUNTERSWARM_MODULES} ${COUNTERSWARM_TORCH_MODULES})
+else()
+  cs_add_modules(BASE src/counterswarm ${COUNTERSWARM_MODULES} ALSO ${COUNTERSWARM_TORCH_MODULES})
 endif()
 
 add_subdirectory(bench)

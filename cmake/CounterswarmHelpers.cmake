@@ -1,5 +1,38 @@
 # Helpers that keep each module's CMakeLists.txt to a few lines.
 
+# cs_add_modules([BASE folder] common math io ... [ALSO names]): add_subdirectory() for each
+# listed module folder (under BASE, default the current folder), in order. A listed folder
+# without a CMakeLists.txt (missing or misspelt) is a configure error, and so is a folder
+# with a CMakeLists.txt that the list does not name (it would silently not be built).
+# ALSO <names> are folders that must exist but are not added here (e.g. nn rl when
+# COUNTERSWARM_WITH_TORCH is OFF).
+function(cs_add_modules)
+  cmake_parse_arguments(ARG "" "BASE" "ALSO" ${ARGN})
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR})
+  set(prefix "")
+  if(ARG_BASE)
+    set(dir ${dir}/${ARG_BASE})
+    set(prefix ${ARG_BASE}/)
+  endif()
+  foreach(module ${ARG_UNPARSED_ARGUMENTS} ${ARG_ALSO})
+    if(NOT EXISTS ${dir}/${module}/CMakeLists.txt)
+      message(FATAL_ERROR "${CMAKE_CURRENT_LIST_FILE}: module '${module}' is listed but "
+                          "${dir}/${module}/CMakeLists.txt does not exist")
+    endif()
+  endforeach()
+  file(GLOB children RELATIVE ${dir} ${dir}/*/CMakeLists.txt)
+  foreach(child ${children})
+    get_filename_component(module ${child} DIRECTORY)
+    if(NOT module IN_LIST ARG_UNPARSED_ARGUMENTS AND NOT module IN_LIST ARG_ALSO)
+      message(FATAL_ERROR "${CMAKE_CURRENT_LIST_FILE}: folder '${module}' has a CMakeLists.txt "
+                          "but is not in the module list; add it there")
+    endif()
+  endforeach()
+  foreach(module ${ARG_UNPARSED_ARGUMENTS})
+    add_subdirectory(${prefix}${module})
+  endforeach()
+endfunction()
+
 # Warnings for our own code only (third-party headers are SYSTEM includes).
 function(cs_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local

@@ -1,11 +1,7 @@
-# One folder per module, mirroring src/counterswarm/. A folder appears when its module does.
-foreach(module common math io physics control world comms env baselines nn rl apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    if(module STREQUAL "nn" OR module STREQUAL "rl")
-      if(NOT COUNTERSWARM_WITH_TORCH)
-        continue()
-      endif()
-    endif()
-    add_subdirectory(${module})
-  endif()
-endforeach()
+# One folder per module, mirroring src/counterswarm/: the module lists are the root
+# CMakeLists.txt's, then the CLI (apps).
+if(COUNTERSWARM_WITH_TORCH)
+  cs_add_modules(${COUNTERSWARM_MODULES} ${COUNTERSWARM_TORCH_MODULES} apps)
+else()
+  cs_add_modules(${COUNTERSWARM_MODULES} apps ALSO ${COUNTERSWARM_TORCH_MODULES})
+endif()

@@ -1,5 +1,2 @@
-foreach(sub core formation perimeter dogfight)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# One folder per env, mirroring src/counterswarm/env/ (same list as there).
+cs_add_modules(formation perimeter)

@@ -1,5 +1,2 @@
-foreach(sub core ppo sac league)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# One folder per algorithm, mirroring src/counterswarm/rl/ (same list as there).
+cs_add_modules(ppo)

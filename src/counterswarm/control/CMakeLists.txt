@@ -1,3 +1,5 @@
 # SimpleFlight-style cascade: rate, attitude, velocity, position stages, mixer, cascade.
-file(GLOB CS_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-cs_library(NAME control SOURCES ${CS_CONTROL_SOURCES} DEPS cs_physics cs_math)
+cs_library(NAME control
+  SOURCES rate_controller.cc attitude_controller.cc velocity_controller.cc
+          position_controller.cc mixer.cc cascade.cc
+  DEPS cs_physics cs_math)

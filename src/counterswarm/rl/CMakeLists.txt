@@ -1,8 +1,8 @@
-# rl/ holds one library per algorithm (cs_rl_<name>); cs_rl bundles whichever exist.
+# rl/ holds one library per algorithm (cs_rl_<name> in rl/<name>/); cs_rl bundles them.
+# Adding an algorithm = one name in this list (and in tests/rl/CMakeLists.txt).
+set(CS_RL_MODULES ppo)
+cs_add_modules(${CS_RL_MODULES})
 add_library(cs_rl INTERFACE)
-foreach(sub core ppo sac league)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-    target_link_libraries(cs_rl INTERFACE cs_rl_${sub})
-  endif()
+foreach(module ${CS_RL_MODULES})
+  target_link_libraries(cs_rl INTERFACE cs_rl_${module})
 endforeach()
