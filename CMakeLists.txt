@@ -13,6 +13,7 @@ endif()
 option(COUNTERSWARM_WITH_TORCH "Build nn/ and rl/ (needs libtorch-dev)" ON)
 option(COUNTERSWARM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(COUNTERSWARM_NATIVE "Tune for the build machine (-march=native)" OFF)
+option(COUNTERSWARM_WERROR "Treat compiler warnings in our code as errors (CI turns it on)" OFF)
 
 include(cmake/CounterswarmHelpers.cmake)
 

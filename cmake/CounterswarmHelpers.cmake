@@ -33,12 +33,18 @@ function(cs_add_modules)
   endforeach()
 endfunction()
 
-# Warnings for our own code only (third-party headers are SYSTEM includes).
+# Warnings for our own code only (third-party headers are SYSTEM includes); -Werror with
+# COUNTERSWARM_WERROR (CI turns it on).
 function(cs_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow=local
                          -Wno-unused-parameter)
+  if(COUNTERSWARM_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
   if(COUNTERSWARM_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    # -fno-sanitize-recover: a UBSan finding aborts the program (and fails its test).
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                           -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
   if(COUNTERSWARM_NATIVE)
