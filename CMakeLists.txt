@@ -15,6 +15,7 @@ option(COUNTERSWARM_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(COUNTERSWARM_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(COUNTERSWARM_WERROR "Treat compiler warnings in our code as errors (CI turns it on)" OFF)
 
+include(GNUInstallDirs)
 include(cmake/CounterswarmHelpers.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -34,9 +35,8 @@ enable_testing()
 
 # Source root on the include path: includes read "counterswarm/physics/...".
 set(COUNTERSWARM_SRC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
-add_compile_definitions(
-  COUNTERSWARM_VERSION="${PROJECT_VERSION}"
-  COUNTERSWARM_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_compile_definitions(COUNTERSWARM_VERSION="${PROJECT_VERSION}")
+# The data dir is not a global definition: common/data_dir.cc finds it (README "Install").
 
 # Layers, bottom to top (DESIGN.md §2). A module may link only modules listed before it.
 # Adding a module = one name here (src/counterswarm/<name>/ and tests/<name>/ must exist);
@@ -53,3 +53,13 @@ endif()
 add_subdirectory(bench)
 add_subdirectory(apps/counterswarm)
 add_subdirectory(tests)
+
+# `cmake --install build/release --prefix P` (or `make install PREFIX=P`): the binary in
+# P/bin, airframes and presets in P/share/counterswarm/{airframes,configs}, docs in
+# P/share/doc/counterswarm/{README.md,docs/}. The installed binary finds its data relative
+# to itself, so P can be moved (common/data_dir.h); tests/install checks it.
+install(TARGETS counterswarm RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/counterswarm)
+install(DIRECTORY configs DESTINATION ${CMAKE_INSTALL_DATADIR}/counterswarm)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DOCDIR})  # README.md links docs/*.md

@@ -1,16 +1,18 @@
 # The two set-up commands of the README:
 #   make run    install Debian deps, build (release), run the main job on built-in defaults
 #   make test   install Debian deps, build (release), run the whole test suite
-# Other targets: deps, build, debug, asan, bench, clean.
+# Other targets: deps, build, debug, asan, bench, install, clean.
 #   make asan       AddressSanitizer + UBSan build of every module without libtorch, tests
 #                   not labelled slow (build/asan)
+#   make install    cmake --install build/release into PREFIX (default /usr/local)
 # COUNTERSWARM_WERROR=ON (environment or make argument) turns warnings into errors; .ci/run
 # sets it.
 JOBS ?= $(shell nproc)
+PREFIX ?= /usr/local
 COUNTERSWARM_WERROR ?= OFF
 CONFIGURE_FLAGS = -DCOUNTERSWARM_WERROR=$(COUNTERSWARM_WERROR)
 
-.PHONY: deps build run test debug asan bench clean
+.PHONY: deps build run test debug asan bench install clean
 deps:
 	scripts/install-deps
 
@@ -34,6 +36,9 @@ asan: deps
 
 bench: build
 	./build/release/counterswarm bench physics
+
+install: build
+	cmake --install build/release --prefix $(PREFIX)
 
 clean:
 	rm -rf build

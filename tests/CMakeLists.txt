@@ -1,7 +1,7 @@
 # One folder per module, mirroring src/counterswarm/: the module lists are the root
-# CMakeLists.txt's, then the CLI (apps).
+# CMakeLists.txt's, then the CLI (apps) and the installed binary (install).
 if(COUNTERSWARM_WITH_TORCH)
-  cs_add_modules(${COUNTERSWARM_MODULES} ${COUNTERSWARM_TORCH_MODULES} apps)
+  cs_add_modules(${COUNTERSWARM_MODULES} ${COUNTERSWARM_TORCH_MODULES} apps install)
 else()
-  cs_add_modules(${COUNTERSWARM_MODULES} apps ALSO ${COUNTERSWARM_TORCH_MODULES})
+  cs_add_modules(${COUNTERSWARM_MODULES} apps install ALSO ${COUNTERSWARM_TORCH_MODULES})
 endif()

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 #include <fmt/ranges.h>
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
+#include "counterswarm/common/data_dir.h"
 #include "counterswarm/math/eigen_config.h"
 #include "counterswarm/math/rotations.h"
 
@@ -268,15 +268,7 @@ QuadrotorParams LoadAirframe(const std::filesystem::path& path) {
   return Build(f, Checker(t, path.string()));
 }
 
-std::filesystem::path AirframeDir() {
-  const char* env = std::getenv("COUNTERSWARM_DATA_DIR");
-  if (env && *env) return std::filesystem::path(env) / "airframes";
-#ifdef COUNTERSWARM_DATA_DIR
-  return std::filesystem::path(COUNTERSWARM_DATA_DIR) / "airframes";
-#else
-  return std::filesystem::path("data") / "airframes";
-#endif
-}
+std::filesystem::path AirframeDir() { return DataDir() / "airframes"; }
 
 QuadrotorParams LoadAirframeByName(const std::string& name) {
   const std::filesystem::path dir = AirframeDir();

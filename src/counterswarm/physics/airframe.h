@@ -18,8 +18,8 @@ QuadrotorParams LoadAirframe(const std::filesystem::path& path);
 /// Parses airframe TOML text; `source` names it in error messages.
 QuadrotorParams ParseAirframe(const std::string& text, const std::string& source);
 
-/// Directory holding airframes: $COUNTERSWARM_DATA_DIR/airframes if that variable is set,
-/// else the compiled-in COUNTERSWARM_DATA_DIR/airframes (the source tree's data/).
+/// Directory holding airframes: DataDir()/airframes (common/data_dir.h: $COUNTERSWARM_DATA_DIR,
+/// else <prefix>/share/counterswarm next to an installed binary, else the source tree's data/).
 std::filesystem::path AirframeDir();
 
 /// Loads AirframeDir()/<name>.toml ("generic_quad", "crazyflie2", "racer"); an unknown
