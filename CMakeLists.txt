@@ -38,7 +38,7 @@ set(COUNTERSWARM_SRC_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/src)
 add_compile_definitions(COUNTERSWARM_VERSION="${PROJECT_VERSION}")
 # The data dir is not a global definition: common/data_dir.cc finds it (README "Install").
 
-# Layers, bottom to top (DESIGN.md §2). A module may link only modules listed before it.
+# Layers, bottom to top (docs/design.md §2). A module may link only modules listed before it.
 # Adding a module = one name here (src/counterswarm/<name>/ and tests/<name>/ must exist);
 # a listed folder that is missing, or a module folder not listed, is a configure error.
 set(COUNTERSWARM_MODULES common math io physics control world comms env baselines)
