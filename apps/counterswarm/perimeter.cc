@@ -1,7 +1,7 @@
 // `counterswarm perimeter train` and `counterswarm perimeter eval`: parameter-sharing PPO
 // defenders for the N-vs-N perimeter arena (issue 3; docs/ppo.md).
 //
-//   counterswarm perimeter train --embedding attention --defenders 10 --attackers 10 \
+//   counterswarm perimeter train --embedding attention --defenders 10 --attackers 10
 //       --steps 400000 --seed 1 --out runs/perimeter-attention-s1 [--config F] [--set k=v]
 //   counterswarm perimeter eval runs/perimeter-attention-s1 [--episodes 100 --seed 12345]
 #include "command.h"

@@ -1,5 +1,3 @@
-foreach(sub core formation perimeter dogfight flight)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# One folder per env, mirroring src/counterswarm/env/ (same list as there; the registry is
+# tested by tests/env/core's conformance suite).
+cs_add_modules(core formation perimeter flight)

@@ -27,15 +27,17 @@ std::vector<EvalScenario> PerimeterScenarios(const ep::PerimeterConfig& trained,
   plan.Validate();
   const int d0 = trained.num_defenders, a0 = trained.num_attackers;
   std::vector<EvalScenario> out;
-  for (const char* s : {"straight", "spread", "swerve"}) out.push_back({"trained size", s, d0, a0});
+  for (const char* s : {"straight", "spread", "swerve"})
+    out.push_back({"trained size", s, d0, a0, "", 0});
   for (int n : plan.sizes) {
     if (n == d0 && n == a0) continue;
-    out.push_back({"swarm size", "straight", n, n});
+    out.push_back({"swarm size", "straight", n, n, "", 0});
   }
-  out.push_back({"unequal", "straight", d0, std::max(1, a0 / 2)});
-  out.push_back({"unequal", "straight", d0, 2 * a0});
-  out.push_back({"unequal", "straight", 2 * d0, a0});
-  for (const auto& spec : plan.radios) out.push_back({"radio " + spec, "straight", d0, a0, spec});
+  out.push_back({"unequal", "straight", d0, std::max(1, a0 / 2), "", 0});
+  out.push_back({"unequal", "straight", d0, 2 * a0, "", 0});
+  out.push_back({"unequal", "straight", 2 * d0, a0, "", 0});
+  for (const auto& spec : plan.radios)
+    out.push_back({"radio " + spec, "straight", d0, a0, spec, 0});
   for (auto& s : out) {
     // Fewer episodes for huge swarms (each episode costs ~N² without limits).
     const int biggest = std::max(s.defenders, s.attackers);

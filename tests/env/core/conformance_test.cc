@@ -184,7 +184,7 @@ std::vector<std::string> RegisteredNames() {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllRegisteredEnvs, Conformance, ::testing::ValuesIn(RegisteredNames()),
-                         [](const auto& info) { return info.param; });
+                         [](const auto& test) { return test.param; });
 
 }  // namespace
 }  // namespace counterswarm::env

@@ -84,10 +84,10 @@ PpoSetup LineSetup(uint64_t seed) {
   s.ppo.reward_scale = 0.1;
   s.ppo.learning_rate = 3e-3;
   s.config_toml = "[run]\n";
-  s.make_batch = [](uint64_t seed, ThreadPool* pool) {
+  s.make_batch = [](uint64_t batch_seed, ThreadPool* pool) {
     std::vector<std::unique_ptr<env::Env>> envs;
     for (int e = 0; e < 16; ++e) envs.push_back(std::make_unique<LineEnv>());
-    return env::BatchedEnv(std::move(envs), seed, pool);
+    return env::BatchedEnv(std::move(envs), batch_seed, pool);
   };
   return s;
 }
