@@ -8,6 +8,10 @@ if(TARGET cs_rl_ppo)
   target_compile_definitions(cli_check PRIVATE CS_CLI_CHECK_TORCH)
 endif()
 cs_warnings(cli_check)
+# g++ 12 with -fsanitize=address warns "may be used uninitialized" inside libstdc++'s
+# <regex> (std::function in _State): a false positive in the library header, fatal under
+# -Werror in the CI's sanitizer build.
+target_compile_options(cli_check PRIVATE -Wno-maybe-uninitialized)
 
 # cs_cli_test(NAME <cli_check checks> -- <counterswarm arguments>)
 function(cs_cli_test name)
@@ -29,8 +33,12 @@ set(bad --expect-exit 2)
 # --help and --version exit 0; a bad command line is a user error (exit 2).
 cs_cli_test(cli_help --expect-output "^Usage: .*counterswarm" --expect-output "^  fly "
             --expect-output "^  perimeter " --expect-output "^  formation " -- --help)
-cs_cli_test(cli_help_verb --expect-output "^Usage: .*train" --expect-output "--embedding"
-            -- perimeter train --help)
+cs_cli_test(cli_help_verb --expect-output "^Usage: .*fly" --expect-output "--drones"
+            -- fly --help)
+if(TARGET cs_rl_ppo)  # without libtorch `perimeter train` is a stub that says why
+  cs_cli_test(cli_help_perimeter_train --expect-output "^Usage: .*train"
+              --expect-output "--embedding" -- perimeter train --help)
+endif()
 cs_cli_test(cli_version --expect-output "^counterswarm [0-9]+\\.[0-9]+\\.[0-9]+$" -- --version)
 cs_cli_test(cli_unknown_flag ${bad} --expect-stderr "^counterswarm: error: .*--no-such-flag"
             --out-dir ${runs}/unknown-flag --expect-no-file "*"
