@@ -1,11 +1,13 @@
 #include "counterswarm/world/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/common/rng.h"
 #include "counterswarm/physics/airframe.h"
 #include "counterswarm/world/maps.h"
 
@@ -197,6 +199,36 @@ TEST(World, DronesFlyingIntoEachOtherReportCrashesOnce) {
   quiet.set_drone_collisions(false);
   quiet.Step(5);
   EXPECT_EQ(CountEvents(quiet.events(), WorldEvent::Kind::kCrash), 0);
+}
+
+// The grid-based overlap check reports, for every drone, exactly the lowest-id drone whose
+// collision sphere it overlaps (3-D distance), as the all-pairs check would.
+TEST(World, DroneOverlapsInADenseSwarmMatchAllPairs) {
+  Rng rng(11);
+  std::vector<Eigen::Vector3d> p;
+  for (int i = 0; i < 300; ++i) {
+    p.emplace_back(rng.Uniform(-6, 6), rng.Uniform(-6, 6), rng.Uniform(2.0, 2.6));
+  }
+  World w = HoverWorld(EmptyScene(), p);
+  w.Step(1);
+  std::vector<int> expect(p.size(), -1);
+  for (size_t i = 0; i < p.size(); ++i) {
+    for (size_t j = 0; j < p.size(); ++j) {
+      if (j == i) continue;
+      const double r = 2 * physics::GenericQuad().collision_radius_m;
+      if ((w.state(i).p_WB - w.state(j).p_WB).squaredNorm() < r * r) {
+        expect[i] = static_cast<int>(j);
+        break;
+      }
+    }
+  }
+  std::vector<int> got(p.size(), -1);
+  for (const auto& e : w.events()) {
+    if (e.kind == WorldEvent::Kind::kCrash && e.other_drone >= 0) got[e.drone] = e.other_drone;
+  }
+  EXPECT_EQ(got, expect);
+  EXPECT_GT(std::count_if(expect.begin(), expect.end(), [](int j) { return j >= 0; }), 10)
+      << "the swarm is dense enough to overlap";
 }
 
 TEST(World, TakeoffThenLandReportsLanded) {

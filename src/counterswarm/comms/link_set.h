@@ -13,17 +13,17 @@
 
 #include <Eigen/Core>
 
+#include "counterswarm/common/uniform_grid.h"
+
 namespace counterswarm::comms {
 
 /// A 2-D position in the plane of the radio, m (x east, y north).
 using Vec2 = Eigen::Vector2d;
 
-/// Per-receiver candidate buffer and spatial-hash storage reused across rounds.
+/// Per-receiver candidate buffer and neighbour-grid storage reused across rounds.
 struct LinkScratch {
   std::vector<std::pair<double, int32_t>> delivered;  // (squared distance m^2, sender)
-  std::vector<int32_t> hash_cell_start;                // spatial hash: cell -> first index
-  std::vector<int32_t> hash_order;                     // agents sorted by cell
-  std::vector<int32_t> hash_cell_of;                   // agent -> cell
+  UniformGrid2<double> grid;                           // finite-range neighbour search
   std::vector<int32_t> receiver_senders;               // one receiver's senders
 };
 

@@ -5,7 +5,7 @@
 
 #include "counterswarm/comms/link_draw.h"
 #include "counterswarm/comms/pdr.h"
-#include "counterswarm/comms/spatial_hash.h"
+#include "counterswarm/common/nearest_k.h"
 
 namespace counterswarm::comms {
 
@@ -196,15 +196,15 @@ void RadioModel::DecideReceiver(std::span<const Vec2> p, int j, uint64_t key, Li
   // Canonical order (by sender index) whatever the enumeration order was.
   auto by_index = [](const auto& x, const auto& y) { return x.second < y.second; };
   if (!std::is_sorted(d.begin(), d.end(), by_index)) std::sort(d.begin(), d.end(), by_index);
-  auto nearest = [](const auto& x, const auto& y) {
-    return x.first < y.first || (x.first == y.first && x.second < y.second);
+  // (squared distance, index) pairs order nearest first, ties by index (nearest_k.h).
+  const auto keep_nearest = [&d](int k) {
+    d.resize(SelectNearest(d.data(), static_cast<int>(d.size()), k));
   };
   bool reordered = false;
   // k-nearest selection.
   const int k = select_nearest();
   if (k > 0 && static_cast<int>(d.size()) > k) {
-    std::nth_element(d.begin(), d.begin() + k, d.end(), nearest);
-    d.resize(k);
+    keep_nearest(k);
     reordered = true;
   }
   // Bandwidth cap.
@@ -212,7 +212,7 @@ void RadioModel::DecideReceiver(std::span<const Vec2> p, int j, uint64_t key, Li
   if (B > 0 && static_cast<int>(d.size()) > B) {
     if (reordered) std::sort(d.begin(), d.end(), by_index);
     if (config_.bandwidth_order == "nearest") {
-      std::nth_element(d.begin(), d.begin() + B, d.end(), nearest);
+      keep_nearest(B);
     } else {
       // Partial Fisher-Yates over the index-ordered list with counter-based draws.
       const int m = static_cast<int>(d.size());
@@ -239,13 +239,18 @@ void RadioModel::LinksWithKey(std::span<const Vec2> p, uint64_t round_key, LinkS
   const bool finite = std::isfinite(range_m_);
   const bool use_hash = finite && (path == LinkPath::kSpatialHash ||
                                    (path == LinkPath::kAuto && n >= config_.spatial_hash_min_agents));
-  if (use_hash && range_m_ > 0) {
-    SpatialHash hash;
-    hash.Build(p, range_m_, s);
+  if (use_hash && range_m_ > 0 && n > 0) {
+    UniformGrid2<double>& grid = s->grid;
+    grid.Reserve(n, range_m_);
+    grid.Build(&p[0].x(), &p[0].y(), nullptr, n, /*stride=*/2);
     for (int j = 0; j < n; ++j) {
       senders.clear();
       DecideReceiver(p, j, round_key, s,
-                     [&](auto&& fn) { hash.ForEachNear(p[j], *s, fn); }, &senders);
+                     [&](auto&& fn) {
+                       grid.ForEachCandidate(p[j].x(), p[j].y(), range_m_,
+                                             [&](int i, double, double) { fn(i); });
+                     },
+                     &senders);
       out->AddReceiver(senders);
     }
   } else {

@@ -82,6 +82,8 @@ int World::AddDrone(const physics::QuadrotorParams& airframe,
   names_.push_back(name.empty() ? "drone" + std::to_string(id) : std::move(name));
   tick_events_.resize(states_.size());
   was_landed_.resize(states_.size());
+  overlap_xy_.resize(2 * states_.size());
+  overlap_finite_.resize(states_.size());
   events_.reserve(4 * states_.size());
   return id;
 }
@@ -151,32 +153,51 @@ void World::Step(int ticks) {
         events_.push_back(e);
       }
     }
-    // Drone-drone overlaps (collision spheres), once per contact onset.
-    if (drone_collisions_ && n > 1) {
-      for (int64_t i = 0; i < n; ++i) {
-        bool touching = false;
-        for (int64_t j = 0; j < n; ++j) {
-          if (j == i) continue;
-          const double r = airframes_[i].collision_radius_m + airframes_[j].collision_radius_m;
-          if ((states_[i].p_WB - states_[j].p_WB).squaredNorm() >= r * r) continue;
-          touching = true;
-          if (!touching_[i]) {
-            WorldEvent e;
-            e.kind = WorldEvent::Kind::kCrash;
-            e.drone = static_cast<int>(i);
-            e.tick = tick_;
-            e.time_s = now;
-            e.other_drone = static_cast<int>(j);
-            e.impact_speed_mps = (states_[i].v_WB - states_[j].v_WB).norm();
-            events_.push_back(e);
-            states_[i].crashed = true;
-            collisions_[i] = {true, true, tick_, now, e.impact_speed_mps, -1, static_cast<int>(j)};
-          }
-          break;  // the first overlapping drone (lowest id) is reported
-        }
-        touching_[i] = touching ? 1 : 0;
-      }
+    if (drone_collisions_ && n > 1) DetectDroneOverlaps(now);
+  }
+}
+
+// Drone-drone overlaps (collision spheres), once per contact onset, in drone order. The
+// uniform grid over the horizontal positions (cells of the largest contact distance) makes
+// this O(N) instead of O(N^2); the 3-D distance decides. A drone whose position is not
+// finite overlaps nothing.
+void World::DetectDroneOverlaps(double now) {
+  const int n = num_drones();
+  double r_max = 0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d& p = states_[i].p_WB;
+    overlap_xy_[2 * i] = p.x();
+    overlap_xy_[2 * i + 1] = p.y();
+    overlap_finite_[i] = p.allFinite() ? 1 : 0;
+    r_max = std::max(r_max, airframes_[i].collision_radius_m);
+  }
+  if (!(r_max > 0)) return;
+  overlap_grid_.Reserve(n, 2 * r_max);
+  overlap_grid_.Build(&overlap_xy_[0], &overlap_xy_[1], overlap_finite_.data(), n, /*stride=*/2);
+  for (int i = 0; i < n; ++i) {
+    int first = -1;  // the overlapping drone with the lowest id is reported
+    if (overlap_finite_[i]) {
+      const Eigen::Vector3d& pi = states_[i].p_WB;
+      const double ri = airframes_[i].collision_radius_m;
+      overlap_grid_.ForEachCandidate(pi.x(), pi.y(), ri + r_max, [&](int j, double, double) {
+        if (j == i || (first >= 0 && j > first)) return;
+        const double r = ri + airframes_[j].collision_radius_m;
+        if ((pi - states_[j].p_WB).squaredNorm() < r * r) first = j;
+      });
     }
+    if (first >= 0 && !touching_[i]) {
+      WorldEvent e;
+      e.kind = WorldEvent::Kind::kCrash;
+      e.drone = i;
+      e.tick = tick_;
+      e.time_s = now;
+      e.other_drone = first;
+      e.impact_speed_mps = (states_[i].v_WB - states_[first].v_WB).norm();
+      events_.push_back(e);
+      states_[i].crashed = true;
+      collisions_[i] = {true, true, tick_, now, e.impact_speed_mps, -1, first};
+    }
+    touching_[i] = first >= 0 ? 1 : 0;
   }
 }
 
@@ -398,6 +419,8 @@ void World::Restore(const WorldSnapshot& s) {
   tick_ = s.tick;
   tick_events_.assign(n, physics::ContactEvent{});
   was_landed_.assign(n, 0);
+  overlap_xy_.assign(2 * n, 0.0);
+  overlap_finite_.assign(n, 0);
   events_.clear();
 }
 

@@ -35,6 +35,7 @@
 
 #include "counterswarm/common/rng.h"
 #include "counterswarm/common/thread_pool.h"
+#include "counterswarm/common/uniform_grid.h"
 #include "counterswarm/control/cascade.h"
 #include "counterswarm/physics/dynamics.h"
 #include "counterswarm/physics/quadrotor.h"
@@ -208,6 +209,7 @@ class World {
   int Check(int drone) const;
   void SetNewCommand(int drone, control::Command cmd);
   void StepDrones(int64_t begin, int64_t end);
+  void DetectDroneOverlaps(double now);
 
   physics::Scene scene_;
   physics::PhysicsParams physics_;
@@ -228,6 +230,9 @@ class World {
   // Scratch of one tick (allocated in AddDrone, not in Step).
   std::vector<physics::ContactEvent> tick_events_;
   std::vector<uint8_t> was_landed_;
+  std::vector<double> overlap_xy_;       // horizontal positions for the overlap grid
+  std::vector<uint8_t> overlap_finite_;  // position finite (in the overlap grid)
+  UniformGrid2<double> overlap_grid_;
   std::vector<WorldEvent> events_;
 };
 

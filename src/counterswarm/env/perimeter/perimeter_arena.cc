@@ -6,6 +6,8 @@
 #include <cstring>
 #include <numbers>
 
+#include "counterswarm/common/nearest_k.h"
+
 namespace counterswarm::env::perimeter {
 
 namespace {
@@ -15,10 +17,6 @@ constexpr int64_t kBrutePairs = 4096;
 
 inline uint32_t FloatBits(float f) { return std::bit_cast<uint32_t>(f); }
 
-// Sort key: non-negative float bit patterns order like the floats; index breaks ties.
-inline uint64_t NearKey(float d2, int index) {
-  return (static_cast<uint64_t>(FloatBits(d2)) << 32) | static_cast<uint32_t>(index);
-}
 
 }  // namespace
 
@@ -164,12 +162,8 @@ void PerimeterArena::WriteRadioMates(int i, const PerimeterObsView& out, const u
     const float d2 = dx * dx + dy * dy;
     if (d2 <= rs2) keys[count++] = NearKey(d2, j);
   }
-  if (count > M) {
-    std::nth_element(keys, keys + M, keys + count);
-    count = M;
-  }
-  std::sort(keys, keys + count);
-  for (int s = 0; s < count; ++s) write(s, static_cast<int>(keys[s] & 0xffffffffu));
+  count = SelectNearest(keys, count, M);
+  for (int s = 0; s < count; ++s) write(s, NearIndex(keys[s]));
   for (int s = count; s < M; ++s) pad(s);
 }
 
@@ -558,7 +552,7 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out,
   // Expanding k-nearest search: gathers candidates into keys (via `add`, which counts in
   // `count`) until at least k of them lie within the query radius or the whole grid is
   // covered. Returns nothing; `count` holds the candidates gathered.
-  auto knn_gather = [&](const SpatialHash& g, float qx, float qy, int k, int* count,
+  auto knn_gather = [&](const UniformGrid2<float>& g, float qx, float qy, int k, int* count,
                         auto&& add) {
     float r = g.built_cell();
     for (;;) {
@@ -570,32 +564,10 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out,
       });
       const uint32_t r2_bits = FloatBits(r * r);
       int within = 0;
-      for (int c = 0; c < *count; ++c) within += (keys[c] >> 32) <= r2_bits;
+      for (int c = 0; c < *count; ++c) within += NearDistanceBits(keys[c]) <= r2_bits;
       if (within >= k || visited == g.size()) return;  // enough, or every point seen
       r *= 2.f;
     }
-  };
-  auto select = [&](int count, int limit) {
-    // Puts the `limit` smallest keys first, sorted; returns how many are kept. Sets are
-    // small (a sensing disc holds ~10–30 agents), so insertion sort beats std::sort there.
-    if (count > limit) {
-      std::nth_element(keys, keys + limit, keys + count);
-      count = limit;
-    }
-    if (count <= 32) {
-      for (int a = 1; a < count; ++a) {
-        const uint64_t k = keys[a];
-        int b = a - 1;
-        while (b >= 0 && keys[b] > k) {
-          keys[b + 1] = keys[b];
-          --b;
-        }
-        keys[b + 1] = k;
-      }
-    } else {
-      std::sort(keys, keys + count);
-    }
-    return count;
   };
   for (int i = 0; i < D; ++i) {
     const float sx = def_x_[i], sy = def_y_[i];
@@ -620,11 +592,11 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out,
       } else {
         for (int j = 0; j < D; ++j) add_mate(j, def_x_[j], def_y_[j]);
       }
-      count = select(count, M);
+      count = SelectNearest(keys, count, M);
       float* mates = out.mates.data() + static_cast<int64_t>(i) * M * 2;
       float* mmask = out.mate_mask.data() + static_cast<int64_t>(i) * M;
       for (int s = 0; s < count; ++s) {
-        const int j = static_cast<int>(keys[s] & 0xffffffffu);
+        const int j = NearIndex(keys[s]);
         mates[2 * s] = (def_x_[j] - ox) * inv;
         mates[2 * s + 1] = (def_y_[j] - oy) * inv;
         mmask[s] = 1.f;
@@ -649,11 +621,11 @@ void PerimeterArena::WriteObservation(const PerimeterObsView& out,
       for (int j = 0; j < A; ++j)
         if (att_alive_[j]) add_foe(j, att_x_[j], att_y_[j]);
     }
-    count = select(count, F);
+    count = SelectNearest(keys, count, F);
     float* foes = out.foes.data() + static_cast<int64_t>(i) * F * 3;
     float* fmask = out.foe_mask.data() + static_cast<int64_t>(i) * F;
     for (int s = 0; s < count; ++s) {
-      const int j = static_cast<int>(keys[s] & 0xffffffffu);
+      const int j = NearIndex(keys[s]);
       foes[3 * s] = (att_x_[j] - ox) * inv;
       foes[3 * s + 1] = (att_y_[j] - oy) * inv;
       foes[3 * s + 2] = 1.f;

@@ -47,10 +47,9 @@
 #include <vector>
 
 #include "counterswarm/comms/radio_model.h"
-
 #include "counterswarm/common/rng.h"
+#include "counterswarm/common/uniform_grid.h"
 #include "counterswarm/env/perimeter/perimeter_config.h"
-#include "counterswarm/env/perimeter/spatial_hash.h"
 
 namespace counterswarm::env::perimeter {
 
@@ -213,10 +212,10 @@ class PerimeterArena {
   std::vector<Candidate> candidates_;
   std::vector<Interdiction> interdictions_;
   std::vector<uint8_t> def_used_;
-  SpatialHash def_grid_;   // defenders, cell = interaction radius (interdiction / swerve)
+  UniformGrid2<float> def_grid_;  // defenders, cell = interaction radius (interdiction / swerve)
   // Observation scratch (mutable: WriteObservation is const and changes only these).
-  mutable SpatialHash sense_def_;  // defenders, cell = sensing radius
-  mutable SpatialHash sense_att_;  // live attackers, cell = sensing radius
+  mutable UniformGrid2<float> sense_def_;  // defenders, cell = sensing radius
+  mutable UniformGrid2<float> sense_att_;  // live attackers, cell = sensing radius
   // radio (observation.radio_mates)
   std::unique_ptr<comms::RadioChannel> radio_;
   Rng radio_rng_;
