@@ -137,21 +137,24 @@ void RunEval(EvalOptions o) {
   }
   ThrowUnless(fs::exists(ckpt), "perimeter eval: no checkpoint at {} (train first, or pass "
               "--checkpoint FILE)", ckpt.string());
-  auto [model, train_config] = rl::ppo::LoadPolicyCheckpoint(ckpt);
-  const std::string kind = model->embedding_kind();
-  const auto& base = train_config.env;
+  const rl::ppo::Policy policy = rl::ppo::Policy::Load(ckpt);
+  ThrowUnless(policy.env_name() == "perimeter",
+              "perimeter eval: {} was trained on env '{}', not perimeter (use `counterswarm "
+              "eval RUN_DIR`)", ckpt.string(), policy.env_name());
+  const std::string kind = policy.embedding_kind();
+  const auto base = config::FromTable<ep::PerimeterConfig>(policy.env_config(), ckpt.string());
   // A fresh policy object per scenario and mode (LearnedPolicy keeps per-size buffers).
   std::vector<std::shared_ptr<rl::ppo::LearnedPolicy>> keep;
   const auto rows = eval::RunPerimeterEval(
       base, plan, kind,
       [&](const std::string& mode) {
-        keep.push_back(std::make_shared<rl::ppo::LearnedPolicy>(model, mode == "sampled", plan.seed));
+        keep.push_back(std::make_shared<rl::ppo::LearnedPolicy>(policy, mode == "sampled", plan.seed));
         return keep.back()->AsPolicy();
       },
       !o.quiet);
 
   // Replays of sample episodes (learned policy, trained size, each strategy).
-  rl::ppo::LearnedPolicy learned(model);
+  rl::ppo::LearnedPolicy learned(policy);
   std::vector<std::string> replay_files;
   for (int k = 0; k < o.replays; ++k) {
     for (const char* s : {"straight", "spread", "swerve"}) {

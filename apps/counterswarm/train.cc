@@ -82,10 +82,9 @@ void RunEval(const EvalOptions& o) {
   ThrowUnless(o.episodes >= 1, "--episodes must be >= 1, got {}", o.episodes);
   const fs::path run(o.run_dir);
   const fs::path ckpt = o.checkpoint.empty() ? rl::FindLatestCheckpoint(run) : fs::path(o.checkpoint);
-  const auto policy = rl::ppo::LoadEnvPolicy(ckpt);
+  auto policy = rl::ppo::Policy::Load(ckpt);
   const auto episodes = rl::ppo::EvaluateEnvPolicy(policy, o.episodes, o.seed);
-  const auto spec_stats =
-      env::FindEnv(policy.config.env_name).make(policy.config.env, "[env]")->spec().episode_stats;
+  const auto& spec_stats = policy.trained_spec().episode_stats;
   double reward = 0, win = 0, loss = 0, len = 0;
   std::vector<double> extra(spec_stats.size(), 0.0);
   for (const auto& e : episodes) {
@@ -97,7 +96,7 @@ void RunEval(const EvalOptions& o) {
   }
   const double n = static_cast<double>(episodes.size());
   const auto [lo, hi] = eval::WilsonInterval(win, n);
-  nlohmann::json j = {{"checkpoint", ckpt.string()}, {"env", policy.config.env_name},
+  nlohmann::json j = {{"checkpoint", ckpt.string()}, {"env", policy.env_name()},
                       {"episodes", episodes.size()}, {"seed", o.seed},
                       {"mode", "deterministic"},     {"mean_team_reward", reward / n},
                       {"win_rate", win / n},         {"win_low", lo},
@@ -113,7 +112,7 @@ void RunEval(const EvalOptions& o) {
     csv += "\n";
   }
   std::printf("eval %s: %zu episodes (deterministic mean actions, env k seeded Rng(%llu, k))\n",
-              policy.config.env_name.c_str(), episodes.size(),
+              policy.env_name().c_str(), episodes.size(),
               static_cast<unsigned long long>(o.seed));
   std::printf("  win rate %.3f [95%% CI %.3f, %.3f]   loss rate %.3f   team reward %.3f   "
               "length %.1f\n",

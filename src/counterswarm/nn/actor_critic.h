@@ -86,6 +86,9 @@ class ActorCriticImpl : public torch::nn::Module {
   int critic_extra_dim() const { return critic_extra_dim_; }
   /// Kind of the actor's embedding ("concat", "mean", "attention").
   std::string embedding_kind() const { return actor_embedding_->kind(); }
+  /// The actor's parts (shared, not copied): what an inference-only policy keeps.
+  const Embedding& actor_embedding() const { return actor_embedding_; }
+  const torch::nn::Linear& mu_head() const { return mu_head_; }
 
  private:
   torch::Tensor ValueFrom(const torch::Tensor& features, const torch::Tensor& critic_extra);

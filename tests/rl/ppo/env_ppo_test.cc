@@ -191,8 +191,8 @@ TEST(TrainEnv, TrainsResumesAndEvaluatesAPerimeterRunByName) {
   EXPECT_NO_THROW(table.Column("interdictions"));  // the env's episode statistic
   c.run.total_env_steps = 384;
   EXPECT_EQ(TrainEnv(c, out, true, "test", false).env_steps, 384);
-  const EnvPolicy p = LoadEnvPolicy(out / "checkpoints" / "latest.ckpt");
-  EXPECT_EQ(p.config.env_name, "perimeter");
+  Policy p = Policy::Load(out / "checkpoints" / "latest.ckpt");
+  EXPECT_EQ(p.env_name(), "perimeter");
   const auto eps = EvaluateEnvPolicy(p, 5, 9);
   ASSERT_EQ(eps.size(), 5u);
   for (size_t k = 0; k < eps.size(); ++k) {

@@ -34,8 +34,6 @@ bool HasSets(const env::EnvSpec& spec) {
   return false;
 }
 
-std::vector<std::span<float>> Spans(const ObsTensors& o) { return o.Spans(); }
-
 }  // namespace
 
 EnvTrainConfig LoadEnvTrainConfig(const toml::table& table, const std::string& source) {
@@ -137,32 +135,18 @@ TrainSummary TrainEnv(const EnvTrainConfig& config, const std::filesystem::path&
   return summary;
 }
 
-EnvPolicy LoadEnvPolicy(const std::filesystem::path& path) {
-  const io::Checkpoint ckpt = io::ReadCheckpoint(path, "ppo");
-  const CheckpointInfo info = ReadCheckpointInfo(path);
-  EnvPolicy p;
-  p.config = LoadEnvTrainConfig(config::ParseToml(info.config_toml, path.string()), path.string());
-  const auto env = env::FindEnv(p.config.env_name).make(p.config.env, path.string());
-  p.layout = ObsLayout::Of(env->spec());
-  const PpoEnvAdapter adapter = AdapterFor(p.config.env_name, p.config.env, path.string());
-  const int extra = p.config.ppo.centralized_critic ? adapter.critic_extra_dim : 0;
-  p.model = LoadModel(PpoSection(ckpt, path.string()), p.config.model, p.layout.dims,
-                      env->spec().action.dim, extra, adapter.relative_obs, path.string());
-  return p;
-}
-
-std::vector<env::EpisodeStats> EvaluateEnvPolicy(const EnvPolicy& p, int episodes, uint64_t seed) {
+std::vector<env::EpisodeStats> EvaluateEnvPolicy(Policy& policy, int episodes, uint64_t seed) {
   ThrowUnless(episodes >= 1, "--episodes must be >= 1, got {}", episodes);
-  torch::NoGradGuard no_grad;
-  nn::ActorCritic model = p.model;  // the holder's -> is const on a const EnvPolicy
+  ThrowUnless(!policy.env_name().empty(), "evaluation: the policy names no env (load it "
+              "from a checkpoint)");
   env::BatchedEnv batch =
-      env::MakeBatchedEnv(p.config.env_name, p.config.env, "[env]", episodes, seed, nullptr);
+      env::MakeBatchedEnv(policy.env_name(), policy.env_config(), "[env]", episodes, seed, nullptr);
   const auto& spec = batch.spec();
   const int64_t rows = batch.num_rows();
-  ObsTensors obs = ObsTensors::Zeros(rows, spec);
   env::BatchStorage rest(spec, episodes, false);
   env::BatchBuffers b = rest.buffers();
-  b.obs = Spans(obs);
+  b.obs = policy.Observations(spec, rows);
+  std::vector<float> action(static_cast<size_t>(rows) * spec.action.dim);
   batch.Reset(b);
   std::vector<env::EpisodeStats> first(episodes);
   std::vector<uint8_t> have(episodes, 0);
@@ -170,8 +154,8 @@ std::vector<env::EpisodeStats> EvaluateEnvPolicy(const EnvPolicy& p, int episode
   // Every env plays until its first episode ends (auto-reset envs keep stepping, unused).
   for (int64_t t = 0; remaining > 0; ++t) {
     ThrowUnless(t <= 100LL * spec.max_ticks, "evaluation: episodes did not end");
-    const auto action = model->Mean(obs.Batch(p.layout)).contiguous();
-    batch.Step({action.data_ptr<float>(), static_cast<size_t>(action.numel())}, b);
+    policy.Act(action);
+    batch.Step(action, b);
     for (const auto& e : batch.TakeFinishedEpisodes()) {
       if (have[e.env]) continue;
       have[e.env] = 1;

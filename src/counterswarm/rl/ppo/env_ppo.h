@@ -20,6 +20,7 @@
 
 #include "counterswarm/env/core/env.h"
 #include "counterswarm/rl/core/trainer.h"
+#include "counterswarm/rl/ppo/policy.h"
 #include "counterswarm/rl/ppo/ppo.h"
 
 namespace counterswarm::rl::ppo {
@@ -48,18 +49,9 @@ PpoEnvAdapter AdapterFor(const std::string& name, const toml::table& env_table,
 TrainSummary TrainEnv(const EnvTrainConfig& config, const std::filesystem::path& out, bool resume,
                       const std::string& command_line, bool progress);
 
-/// A trained policy of a run directory, ready to act on batches of its env.
-struct EnvPolicy {
-  EnvTrainConfig config;
-  nn::ActorCritic model{nullptr};
-  ObsLayout layout;
-};
-/// Loads the policy of checkpoint `path` (its config from the checkpoint).
-EnvPolicy LoadEnvPolicy(const std::filesystem::path& path);
-
-/// Plays `episodes` episodes of the policy's env, deterministic (mean) actions: env k of a
-/// batch of `episodes` envs seeded Rng(seed, k) plays episode k. Returns them in env order.
-std::vector<env::EpisodeStats> EvaluateEnvPolicy(const EnvPolicy& policy, int episodes,
-                                                 uint64_t seed);
+/// Plays `episodes` episodes of the policy's trained env, deterministic (mean) actions: env
+/// k of a batch of `episodes` envs seeded Rng(seed, k) plays episode k. Returns them in env
+/// order. `policy` must come from Policy::Load (it names its env).
+std::vector<env::EpisodeStats> EvaluateEnvPolicy(Policy& policy, int episodes, uint64_t seed);
 
 }  // namespace counterswarm::rl::ppo

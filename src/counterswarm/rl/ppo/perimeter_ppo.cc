@@ -74,10 +74,6 @@ PpoSetup SetupOf(const TrainConfig& c) {
   return s;
 }
 
-std::span<float> Span(const torch::Tensor& t) {
-  return {t.data_ptr<float>(), static_cast<size_t>(t.numel())};
-}
-
 }  // namespace
 
 PerimeterPpo::PerimeterPpo(const TrainConfig& config) : Ppo(SetupOf(config)), config_(config) {}
@@ -103,33 +99,22 @@ std::pair<nn::ActorCritic, TrainConfig> LoadPolicyCheckpoint(const std::filesyst
 
 // ------------------------------------------------------------------ execution
 
-torch::Tensor LearnedPolicy::ActBatch(const nn::SetBatch& obs) {
-  torch::NoGradGuard no_grad;
-  return model_->Mean(obs);
-}
-
 void LearnedPolicy::Act(const ep::PerimeterArena& arena, float* actions) {
   const ep::PerimeterSpec& s = arena.spec();
-  if (obs_.fields.empty() || s.num_defenders != shape_.num_defenders ||
+  if (spec_.obs.empty() || s.num_defenders != shape_.num_defenders ||
       s.max_mates != shape_.max_mates || s.mate_dim != shape_.mate_dim ||
       s.max_foes != shape_.max_foes) {
     shape_ = s;
-    const env::EnvSpec spec = ep::MakeEnvSpec(arena.config());
-    layout_ = ObsLayout::Of(spec);
-    obs_ = ObsTensors::Zeros(spec.agents_per_env, spec);
+    spec_ = ep::MakeEnvSpec(arena.config());
   }
-  const auto& f = obs_.fields;
-  arena.WriteObservation({Span(f[ep::kSelf]), Span(f[ep::kMates]), Span(f[ep::kMateMask]),
-                          Span(f[ep::kFoes]), Span(f[ep::kFoeMask])});
-  const auto a = ActBatch(obs_.Batch(layout_)).contiguous();
-  std::memcpy(actions, a.data_ptr<float>(), sizeof(float) * a.numel());
+  const auto& f = policy_.Observations(spec_, spec_.agents_per_env);
+  arena.WriteObservation({f[ep::kSelf], f[ep::kMates], f[ep::kMateMask], f[ep::kFoes],
+                          f[ep::kFoeMask]});
+  const std::span<float> out(actions, static_cast<size_t>(s.num_defenders) * s.action_dim);
   if (stochastic_) {
-    const auto sigma = model_->log_std().exp().contiguous();
-    const float* sp = sigma.data_ptr<float>();
-    const int64_t adim = sigma.numel();
-    for (int64_t i = 0; i < a.numel(); ++i) {
-      actions[i] += sp[i % adim] * static_cast<float>(rng_.Normal());
-    }
+    policy_.Sample(out, rng_);
+  } else {
+    policy_.Act(out);
   }
 }
 

@@ -26,6 +26,7 @@
 #include "counterswarm/env/perimeter/perimeter_replay.h"
 #include "counterswarm/nn/actor_critic.h"
 #include "counterswarm/rl/core/trainer.h"
+#include "counterswarm/rl/ppo/policy.h"
 #include "counterswarm/rl/ppo/ppo.h"
 
 namespace counterswarm::rl::ppo {
@@ -82,22 +83,21 @@ class LearnedPolicy {
  public:
   /// Deterministic execution (μ) by default; with `stochastic`, actions are sampled from
   /// N(μ, σ²) with noise from Rng(seed) (still decentralized: each defender's own noise).
-  explicit LearnedPolicy(nn::ActorCritic model, bool stochastic = false, uint64_t seed = 0)
-      : model_(std::move(model)), stochastic_(stochastic), rng_(seed, 0x9e37ull) {}
+  explicit LearnedPolicy(Policy policy, bool stochastic = false, uint64_t seed = 0)
+      : policy_(std::move(policy)), stochastic_(stochastic), rng_(seed, 0x9e37ull) {}
+  explicit LearnedPolicy(const nn::ActorCritic& model, bool stochastic = false, uint64_t seed = 0)
+      : LearnedPolicy(Policy(model), stochastic, seed) {}
   /// Fills actions (D × 2) for `arena`.
   void Act(const env::perimeter::PerimeterArena& arena, float* actions);
-  /// Deterministic actions (rows × A) for a batch of observations.
-  torch::Tensor ActBatch(const nn::SetBatch& obs);
   /// As a PerimeterPolicy (shares this object's buffers; not thread-safe).
   env::perimeter::PerimeterPolicy AsPolicy();
 
  private:
-  nn::ActorCritic model_;
+  Policy policy_;
   bool stochastic_ = false;
   Rng rng_;
-  env::perimeter::PerimeterSpec shape_;  // of the arena the buffers were made for
-  ObsLayout layout_;
-  ObsTensors obs_;
+  env::perimeter::PerimeterSpec shape_;  // of the arena the spec was made for
+  env::EnvSpec spec_;
 };
 
 /// Rebuilds the model stored in a checkpoint file (for eval). Returns it with the run's

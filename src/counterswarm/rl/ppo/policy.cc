@@ -1,0 +1,89 @@
+#include "counterswarm/rl/ppo/policy.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "counterswarm/common/check.h"
+#include "counterswarm/common/config.h"
+#include "counterswarm/env/perimeter/perimeter_env.h"
+#include "counterswarm/env/registry/env_registry.h"
+#include "counterswarm/io/checkpoint.h"
+#include "counterswarm/rl/ppo/env_ppo.h"
+#include "counterswarm/rl/ppo/perimeter_ppo.h"
+
+namespace counterswarm::rl::ppo {
+
+Policy::Policy(const nn::ActorCritic& model)
+    : embedding_(model->actor_embedding()),
+      mu_head_(model->mu_head()),
+      bound_mean_(model->config().bound_mean),
+      kind_(model->embedding_kind()),
+      action_dim_(model->action_dim()) {
+  torch::NoGradGuard no_grad;
+  const auto sigma = model->log_std().exp().contiguous();
+  std_.assign(sigma.data_ptr<float>(), sigma.data_ptr<float>() + sigma.numel());
+}
+
+Policy Policy::Load(const std::filesystem::path& path) {
+  const CheckpointInfo info = ReadCheckpointInfo(path);
+  const toml::table config = config::ParseToml(info.config_toml, path.string());
+  const toml::table* env = config["env"].as_table();
+  if (env != nullptr && (*env)["name"].is_string()) {  // a `train --env NAME` run
+    const EnvTrainConfig c = LoadEnvTrainConfig(config, path.string());
+    const auto made = env::FindEnv(c.env_name).make(c.env, path.string());
+    const ObsLayout layout = ObsLayout::Of(made->spec());
+    const PpoEnvAdapter adapter = AdapterFor(c.env_name, c.env, path.string());
+    const int extra = c.ppo.centralized_critic ? adapter.critic_extra_dim : 0;
+    const io::Checkpoint ckpt = io::ReadCheckpoint(path, "ppo");
+    Policy p(LoadModel(PpoSection(ckpt, path.string()), c.model, layout.dims,
+                       made->spec().action.dim, extra, adapter.relative_obs, path.string()));
+    p.env_name_ = c.env_name;
+    p.env_config_ = c.env;
+    p.trained_spec_ = made->spec();
+    return p;
+  }
+  // A `perimeter train` run: the arena's config is the [env] table.
+  auto [model, c] = LoadPolicyCheckpoint(path);
+  Policy p(model);
+  p.env_name_ = "perimeter";
+  p.env_config_ = config::ToTable(c.env);
+  p.trained_spec_ = env::perimeter::MakeEnvSpec(c.env);
+  return p;
+}
+
+const std::vector<std::span<float>>& Policy::Observations(const env::EnvSpec& spec, int64_t rows) {
+  std::vector<int64_t> key = {rows};
+  for (const auto& f : spec.obs) {
+    key.push_back(static_cast<int64_t>(f.kind));
+    key.insert(key.end(), f.shape.begin(), f.shape.end());
+    key.push_back(-1);  // separates the fields' shapes
+  }
+  if (key != buf_.shape_key) {
+    buf_.layout = ObsLayout::Of(spec);
+    buf_.obs = ObsTensors::Zeros(rows, spec);
+    buf_.spans = buf_.obs.Spans();
+    buf_.shape_key = std::move(key);
+  }
+  return buf_.spans;
+}
+
+void Policy::Act(std::span<float> actions) {
+  ThrowUnless(!buf_.spans.empty(), "Policy::Act: no observations (call Observations first)");
+  torch::NoGradGuard no_grad;
+  auto mu = mu_head_->forward(embedding_->forward(buf_.obs.Batch(buf_.layout)));
+  if (bound_mean_) mu = torch::tanh(mu);
+  mu = mu.contiguous();
+  ThrowUnless(static_cast<size_t>(mu.numel()) == actions.size(),
+              "Policy::Act: {} action values expected, the buffer has {}", mu.numel(),
+              actions.size());
+  std::memcpy(actions.data(), mu.data_ptr<float>(), sizeof(float) * actions.size());
+}
+
+void Policy::Sample(std::span<float> actions, Rng& rng) {
+  Act(actions);
+  for (size_t i = 0; i < actions.size(); ++i) {
+    actions[i] += std_[i % std_.size()] * static_cast<float>(rng.Normal());
+  }
+}
+
+}  // namespace counterswarm::rl::ppo

@@ -1,0 +1,170 @@
+// The inference-only Policy: the same actions as the trained actor-critic's mean, from a
+// model and from the checkpoints of both train verbs; seeded sampling; buffers of its own
+// per copy; clear errors.
+#include "counterswarm/rl/ppo/policy.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "support/error_of.h"
+#include "support/temp_dir.h"
+#include "counterswarm/common/check.h"
+#include "counterswarm/common/config.h"
+#include "counterswarm/env/perimeter/perimeter_env.h"
+#include "counterswarm/env/registry/env_registry.h"
+#include "counterswarm/rl/ppo/env_ppo.h"
+#include "counterswarm/rl/ppo/perimeter_ppo.h"
+
+namespace counterswarm::rl::ppo {
+namespace {
+
+TrainConfig TinyPerimeter(const std::string& embedding) {
+  TrainConfig c;
+  c.env.num_defenders = 3;
+  c.env.num_attackers = 2;
+  c.model.embedding.kind = embedding;
+  c.model.embedding.hidden = 16;
+  c.model.embedding.set_dim = 8;
+  c.ppo.num_envs = 4;
+  c.ppo.rollout_steps = 16;
+  c.ppo.minibatch_size = 64;
+  c.run.torch_threads = 1;
+  c.run.total_env_steps = 64;
+  c.run.log_interval_env_steps = 64;
+  return c;
+}
+
+// Fills the policy's buffers for `rows` agents with observations of a reset batch of `spec`'s
+// env and returns the full model's mean actions on the same input.
+std::vector<float> ModelMean(nn::ActorCritic& model, const env::EnvSpec& spec,
+                             const std::vector<std::span<float>>& obs, int64_t rows) {
+  ObsTensors t = ObsTensors::Zeros(rows, spec);
+  for (size_t f = 0; f < obs.size(); ++f) {
+    std::copy(obs[f].begin(), obs[f].end(), t.fields[f].data_ptr<float>());
+  }
+  torch::NoGradGuard no_grad;
+  const auto mu = model->Mean(t.Batch(ObsLayout::Of(spec))).contiguous();
+  return {mu.data_ptr<float>(), mu.data_ptr<float>() + mu.numel()};
+}
+
+void FillRandom(const std::vector<std::span<float>>& obs, uint64_t seed) {
+  Rng rng(seed);
+  for (const auto& f : obs) {
+    for (float& x : f) x = static_cast<float>(rng.Uniform(-1, 1));
+  }
+}
+
+TEST(Policy, ActsExactlyAsTheActorCriticMeanForEveryEmbedding) {
+  for (const std::string kind : {"concat", "mean", "attention"}) {
+    PerimeterPpo ppo(TinyPerimeter(kind));
+    nn::ActorCritic model = ppo.model();
+    Policy policy(model);
+    EXPECT_EQ(policy.embedding_kind(), kind);
+    EXPECT_EQ(policy.action_dim(), 2);
+    const env::EnvSpec spec = env::perimeter::MakeEnvSpec(ppo.config().env);
+    const int64_t rows = 6;
+    const auto& obs = policy.Observations(spec, rows);
+    ASSERT_EQ(obs.size(), spec.obs.size());
+    FillRandom(obs, 3);
+    std::vector<float> a(rows * 2);
+    policy.Act(a);
+    EXPECT_EQ(a, ModelMean(model, spec, obs, rows)) << kind;
+    // σ is the trained exp(log σ).
+    const auto sigma = model->log_std().exp();
+    ASSERT_EQ(policy.action_std().size(), 2u);
+    EXPECT_FLOAT_EQ(policy.action_std()[1], sigma[1].item<float>());
+  }
+}
+
+TEST(Policy, SamplingIsSeededAndScaledBySigma) {
+  PerimeterPpo ppo(TinyPerimeter("mean"));
+  Policy policy(ppo.model());
+  const env::EnvSpec spec = env::perimeter::MakeEnvSpec(ppo.config().env);
+  FillRandom(policy.Observations(spec, 3), 4);
+  std::vector<float> mu(6), s1(6), s2(6), s3(6);
+  policy.Act(mu);
+  Rng a(9), b(9), c(10);
+  policy.Sample(s1, a);
+  policy.Sample(s2, b);
+  policy.Sample(s3, c);
+  EXPECT_EQ(s1, s2);
+  EXPECT_NE(s1, s3);
+  // The noise is σ·ε with ε from the same stream, in row-major order.
+  Rng replay(9);
+  for (size_t i = 0; i < mu.size(); ++i) {
+    const float eps = static_cast<float>(replay.Normal());
+    EXPECT_FLOAT_EQ(s1[i], mu[i] + policy.action_std()[i % 2] * eps) << i;
+  }
+}
+
+TEST(Policy, CopiesShareParametersButNotBuffers) {
+  PerimeterPpo ppo(TinyPerimeter("attention"));
+  Policy a(ppo.model());
+  const env::EnvSpec spec = env::perimeter::MakeEnvSpec(ppo.config().env);
+  FillRandom(a.Observations(spec, 3), 5);
+  std::vector<float> before(6), after(6), other(6);
+  a.Act(before);
+  Policy b = a;
+  FillRandom(b.Observations(spec, 3), 6);  // must not touch a's buffers
+  a.Act(after);
+  b.Act(other);
+  EXPECT_EQ(before, after);
+  EXPECT_NE(before, other);
+}
+
+TEST(Policy, ClearErrorsForMisuse) {
+  PerimeterPpo ppo(TinyPerimeter("mean"));
+  Policy p(ppo.model());
+  std::vector<float> a(6);
+  EXPECT_NE(testing::ErrorOf([&] { p.Act(a); }).find("call Observations first"),
+            std::string::npos);
+  p.Observations(env::perimeter::MakeEnvSpec(ppo.config().env), 3);
+  std::vector<float> wrong(5);
+  EXPECT_NE(testing::ErrorOf([&] { p.Act(wrong); }).find("6 action values expected"),
+            std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] { EvaluateEnvPolicy(p, 1, 1); }).find("names no env"),
+            std::string::npos);
+  testing::TempDir dir;
+  EXPECT_THROW(Policy::Load(dir.path() / "missing.ckpt"), Error);
+}
+
+// Both train verbs' checkpoints load, name their env and act as the saved model does.
+TEST(Policy, LoadsPerimeterTrainAndTrainEnvCheckpoints) {
+  testing::TempDir dir;
+  const TrainConfig pc = TinyPerimeter("attention");
+  Train(pc, dir.path() / "perimeter", false, "test", false);
+  const auto ckpt = dir.path() / "perimeter" / "checkpoints" / "latest.ckpt";
+  Policy p = Policy::Load(ckpt);
+  EXPECT_EQ(p.env_name(), "perimeter");
+  EXPECT_EQ(p.embedding_kind(), "attention");
+  EXPECT_EQ(p.trained_spec().agents_per_env, 3);
+  auto [model, config] = LoadPolicyCheckpoint(ckpt);
+  const auto& obs = p.Observations(p.trained_spec(), 3);
+  FillRandom(obs, 7);
+  std::vector<float> a(6);
+  p.Act(a);
+  EXPECT_EQ(a, ModelMean(model, p.trained_spec(), obs, 3));
+  // Its env table rebuilds the trained env.
+  EXPECT_EQ(env::FindEnv("perimeter").make(p.env_config(), "t")->spec().Card(),
+            p.trained_spec().Card());
+
+  const toml::table t = config::ParseToml(
+      "[env]\nname = \"flight\"\n"
+      "[run]\ntotal_env_steps = 64\nlog_interval_env_steps = 64\n"
+      "[model]\nhidden = 16\n"
+      "[ppo]\nnum_envs = 4\nrollout_steps = 16\nminibatch_size = 32\n",
+      "t");
+  TrainEnv(LoadEnvTrainConfig(t, "t"), dir.path() / "flight", false, "test", false);
+  Policy f = Policy::Load(dir.path() / "flight" / "checkpoints" / "latest.ckpt");
+  EXPECT_EQ(f.env_name(), "flight");
+  EXPECT_EQ(f.embedding_kind(), "concat");
+  EXPECT_EQ(f.action_dim(), 4);
+  const auto eps = EvaluateEnvPolicy(f, 3, 1);
+  ASSERT_EQ(eps.size(), 3u);
+  for (const auto& e : eps) EXPECT_GT(e.length, 0);
+}
+
+}  // namespace
+}  // namespace counterswarm::rl::ppo
