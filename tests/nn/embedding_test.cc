@@ -228,12 +228,16 @@ TEST(ActorCritic, ShapesInitAndSharing) {
   EXPECT_LT(mu.abs().max().item<float>(), 0.1f);
   EXPECT_TRUE(torch::allclose(separate->Value(b, extra), v));
   EXPECT_THROW(separate->Value(b, torch::Tensor()), Error);  // centralized input missing
-  // The centralized critic reads the global view: team features in place of `self`, sets
-  // shifted by the observer's own position (relative → region-centred).
+  // The centralized critic reads the global view: team features in place of `self`, the
+  // sets as observed unless the env rewrites them.
   const auto view = separate->CriticView(b, extra);
   EXPECT_TRUE(torch::allclose(view.self, extra));
-  EXPECT_TRUE(torch::allclose(view.foes.narrow(2, 0, 2),
-                              b.foes.narrow(2, 0, 2) + b.self.unsqueeze(1)));
+  EXPECT_TRUE(torch::equal(view.foes, b.foes));
+  separate->set_critic_sets([](const SetBatch& o) {
+    return SetBatch{o.self, o.mates, o.mate_mask, o.foes * 2, o.foe_mask};
+  });
+  EXPECT_TRUE(torch::allclose(separate->CriticView(b, extra).foes, b.foes * 2));
+  EXPECT_TRUE(torch::allclose(separate->CriticView(b, extra).self, extra));
   mc.share_embedding = true;
   EXPECT_THROW(ActorCritic(mc, Dims(3, 4), 2, 0), Error);  // one trunk cannot be two kinds
   mc.critic_embedding = "same";

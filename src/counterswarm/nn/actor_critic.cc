@@ -36,8 +36,8 @@ ActorCriticImpl::ActorCriticImpl(const ModelConfig& config, const SetDims& dims,
   if (config.share_embedding) {
     critic_embedding_ = actor_embedding_;
   } else {
-    // A centralized critic reads the global view: team features in place of `self`, sets in
-    // region-centred coordinates (see CriticView).
+    // A centralized critic reads the global view: team features in place of `self`, the
+    // sets as the env rewrites them (see CriticView).
     SetDims cdims = dims;
     if (critic_extra_dim > 0) cdims.self_dim = critic_extra_dim;
     EmbeddingConfig critic = config.embedding;
@@ -83,15 +83,9 @@ SetBatch ActorCriticImpl::CriticView(const SetBatch& obs, const torch::Tensor& c
                   critic_extra.size(1) == critic_extra_dim_ &&
                   critic_extra.size(0) == obs.batch_size(),
               "critic expects {} extra (centralized) inputs per row", critic_extra_dim_);
-  if (!relative_obs_) return {critic_extra, obs.mates, obs.mate_mask, obs.foes, obs.foe_mask};
-  // Relative → region-centred: add the observer's own position (self[0:2]).
-  const auto own = obs.self.narrow(1, 0, 2).unsqueeze(1);  // B × 1 × 2
-  auto mates = obs.mates.clone();
-  mates.narrow(2, 0, 2).add_(own);
-  auto foes = obs.foes.clone();
-  foes.narrow(2, 0, 2).add_(own);
-  return {critic_extra, mates * obs.mate_mask.unsqueeze(-1), obs.mate_mask,
-          foes * obs.foe_mask.unsqueeze(-1), obs.foe_mask};
+  if (!critic_sets_) return {critic_extra, obs.mates, obs.mate_mask, obs.foes, obs.foe_mask};
+  const SetBatch v = critic_sets_(obs);
+  return {critic_extra, v.mates, v.mate_mask, v.foes, v.foe_mask};
 }
 
 torch::Tensor ActorCriticImpl::Value(const SetBatch& obs, const torch::Tensor& critic_extra) {

@@ -18,6 +18,7 @@
 // first policy is near the maximum-entropy one) and the value layer gain 1.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <torch/torch.h>
@@ -95,17 +96,18 @@ class ActorCriticImpl : public torch::nn::Module {
   torch::Tensor MuFrom(const torch::Tensor& features);
 
  public:
-  /// The critic's input: `obs` itself, or with a centralized critic the global view
-  /// (critic_extra in place of self; mates/foes shifted to region-centred coordinates when
-  /// the observation is relative). The global view cannot be changed by one defender
-  /// moving relative to the others, which the decentralized critic's relative inputs can:
-  /// see docs/ppo.md ("collapse").
+  /// The critic's input: `obs` itself, or with a centralized critic the global view:
+  /// critic_extra in place of self, and the sets as the env's critic_sets rewrites them
+  /// (unchanged when unset). The perimeter shifts relative sets to region-centred
+  /// coordinates, a view no single defender can change by moving relative to the others
+  /// (docs/ppo.md, "collapse").
   SetBatch CriticView(const SetBatch& obs, const torch::Tensor& critic_extra) const;
-  /// Whether observations are relative to the observer (default) or region-centred.
-  void set_relative_obs(bool relative) { relative_obs_ = relative; }
+  /// The env's rewrite of the sets for the centralized critic (the env adapter's).
+  using CriticSetsFn = std::function<SetBatch(const SetBatch& obs)>;
+  void set_critic_sets(CriticSetsFn fn) { critic_sets_ = std::move(fn); }
 
  private:
-  bool relative_obs_ = true;
+  CriticSetsFn critic_sets_;
 
   ModelConfig config_;
   SetDims dims_;

@@ -193,6 +193,33 @@ TEST(PerimeterPpo, CentralizedCriticReadsTheGlobalViewOnly) {
   EXPECT_NE(p.ParameterChecksum(), decentralized.ParameterChecksum());
 }
 
+// The perimeter's critic sets (RegionCentredSets, its adapter's critic_sets): relative
+// entries shifted by the observer's own position, padding zero; absolute observations are
+// left as observed; the trained model's critic view uses them.
+TEST(PerimeterPpo, CriticViewIsRegionCentredForRelativeObservations) {
+  torch::manual_seed(4);
+  nn::SetBatch b{torch::randn({3, 2}), torch::randn({3, 2, 2}),
+                 torch::tensor({{1.f, 0.f}, {1.f, 1.f}, {0.f, 0.f}}), torch::randn({3, 4, 3}),
+                 torch::ones({3, 4})};
+  const auto v = RegionCentredSets(b);
+  EXPECT_TRUE(torch::allclose(v.foes.narrow(2, 0, 2), b.foes.narrow(2, 0, 2) + b.self.unsqueeze(1)));
+  EXPECT_TRUE(torch::equal(v.foes.select(2, 2), b.foes.select(2, 2)));  // alive flag unshifted
+  EXPECT_TRUE(torch::equal(v.mates[0][1], torch::zeros({2})));           // padding stays 0
+  EXPECT_TRUE(torch::allclose(v.mates[1], b.mates[1] + b.self[1]));
+
+  auto c = TinyConfig("mean");
+  EXPECT_TRUE(static_cast<bool>(PerimeterAdapter(c.env).critic_sets));
+  c.env.observation.absolute = true;
+  EXPECT_FALSE(static_cast<bool>(PerimeterAdapter(c.env).critic_sets));
+  PerimeterPpo p(TinyConfig("mean"));
+  const auto extra = torch::randn({3, p.model()->critic_extra_dim()});
+  nn::SetBatch small{b.self, b.mates.narrow(1, 0, 1), b.mate_mask.narrow(1, 0, 1),
+                     b.foes.narrow(1, 0, 2), b.foe_mask.narrow(1, 0, 2)};
+  const auto view = p.model()->CriticView(small, extra);
+  EXPECT_TRUE(torch::equal(view.self, extra));
+  EXPECT_TRUE(torch::allclose(view.foes, RegionCentredSets(small).foes));
+}
+
 // ppo.normalize_advantages: per minibatch, (A − mean) / (sample std + 1e-8).
 TEST(NormalizeAdvantages, ZeroMeanUnitSampleStd) {
   const auto a = torch::tensor({1.f, 2.f, 3.f, 4.f});

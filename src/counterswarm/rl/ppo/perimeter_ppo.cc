@@ -45,6 +45,16 @@ torch::Tensor CentralizedInput(const nn::SetBatch& obs, int64_t num_envs, int64_
   return torch::cat({team_self, live, team_nearest, team_mean}, 1).repeat_interleave(defenders, 0);
 }
 
+nn::SetBatch RegionCentredSets(const nn::SetBatch& obs) {
+  const auto own = obs.self.narrow(1, 0, 2).unsqueeze(1);  // B × 1 × 2: own position
+  auto mates = obs.mates.clone();
+  mates.narrow(2, 0, 2).add_(own);
+  auto foes = obs.foes.clone();
+  foes.narrow(2, 0, 2).add_(own);
+  return {obs.self, mates * obs.mate_mask.unsqueeze(-1), obs.mate_mask,
+          foes * obs.foe_mask.unsqueeze(-1), obs.foe_mask};
+}
+
 PpoEnvAdapter PerimeterAdapter(const ep::PerimeterConfig& env) {
   PpoEnvAdapter a;
   a.critic_extra_dim = CentralizedDim(ep::MakeSpec(env));
@@ -52,7 +62,7 @@ PpoEnvAdapter PerimeterAdapter(const ep::PerimeterConfig& env) {
   a.critic_input = [absolute](const nn::SetBatch& obs, int64_t envs, int64_t agents) {
     return CentralizedInput(obs, envs, agents, absolute);
   };
-  a.relative_obs = !absolute;
+  if (!absolute) a.critic_sets = RegionCentredSets;
   return a;
 }
 
@@ -93,7 +103,7 @@ std::pair<nn::ActorCritic, TrainConfig> LoadPolicyCheckpoint(const std::filesyst
   const auto spec = ep::MakeSpec(config.env);
   const int extra = config.ppo.centralized_critic ? CentralizedDim(spec) : 0;
   auto model = LoadModel(archive, config.model, DimsOf(spec), spec.action_dim, extra,
-                         !config.env.observation.absolute, path.string());
+                         PerimeterAdapter(config.env).critic_sets, path.string());
   return {model, config};
 }
 

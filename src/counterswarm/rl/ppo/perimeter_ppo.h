@@ -62,7 +62,12 @@ int CentralizedDim(const env::perimeter::PerimeterSpec& spec);
 torch::Tensor CentralizedInput(const nn::SetBatch& obs, int64_t num_envs, int64_t defenders,
                                bool absolute_obs);
 
-/// The perimeter's PpoEnvAdapter (centralized critic input, relative observations).
+/// The sets of relative observations in region-centred coordinates (the observer's own
+/// position, self[0:2], added to every entry's first two features; padding stays 0): what
+/// the perimeter's centralized critic sees.
+nn::SetBatch RegionCentredSets(const nn::SetBatch& obs);
+
+/// The perimeter's PpoEnvAdapter (centralized critic input, region-centred critic sets).
 PpoEnvAdapter PerimeterAdapter(const env::perimeter::PerimeterConfig& env);
 
 /// PPO on a batch of perimeter arenas built from a TrainConfig.

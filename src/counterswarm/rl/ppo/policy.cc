@@ -36,7 +36,7 @@ Policy Policy::Load(const std::filesystem::path& path) {
     const int extra = c.ppo.centralized_critic ? adapter.critic_extra_dim : 0;
     const io::Checkpoint ckpt = io::ReadCheckpoint(path, "ppo");
     Policy p(LoadModel(PpoSection(ckpt, path.string()), c.model, layout.dims,
-                       made->spec().action.dim, extra, adapter.relative_obs, path.string()));
+                       made->spec().action.dim, extra, adapter.critic_sets, path.string()));
     p.env_name_ = c.env_name;
     p.env_config_ = c.env;
     p.trained_spec_ = made->spec();

@@ -185,7 +185,7 @@ Ppo::Ppo(PpoSetup setup) : setup_(std::move(setup)) {
   central_ = setup_.ppo.centralized_critic && setup_.adapter.critic_extra_dim > 0;
   const int extra = central_ ? setup_.adapter.critic_extra_dim : 0;
   model_ = nn::ActorCritic(setup_.model, layout_.dims, spec.action.dim, extra);
-  model_->set_relative_obs(setup_.adapter.relative_obs);
+  model_->set_critic_sets(setup_.adapter.critic_sets);
   optimizer_ = std::make_unique<torch::optim::Adam>(
       model_->parameters(),
       torch::optim::AdamOptions(setup_.ppo.learning_rate).eps(setup_.ppo.adam_eps));
@@ -596,12 +596,13 @@ CheckpointInfo ReadCheckpointInfo(const std::filesystem::path& path) {
 
 nn::ActorCritic LoadModel(const std::string& archive, const nn::ModelConfig& model_config,
                           const nn::SetDims& dims, int action_dim, int critic_extra_dim,
-                          bool relative_obs, const std::string& what) {
+                          const nn::ActorCriticImpl::CriticSetsFn& critic_sets,
+                          const std::string& what) {
   torch::serialize::InputArchive ar;
   LoadArchive(&ar, archive, what);
   ReadInfo(ar, what);
   nn::ActorCritic model(model_config, dims, action_dim, critic_extra_dim);
-  model->set_relative_obs(relative_obs);
+  model->set_critic_sets(critic_sets);
   try {
     torch::serialize::InputArchive model_ar;
     ar.read("model", model_ar);

@@ -148,8 +148,9 @@ struct PpoEnvAdapter {
   // Centralized critic input (rows × critic_extra_dim) from an observation batch of
   // `envs` envs × `agents` agents (rows env-major).
   std::function<torch::Tensor(const nn::SetBatch& obs, int64_t envs, int64_t agents)> critic_input;
-  // Whether set entries are relative to the observer (ActorCritic::CriticView).
-  bool relative_obs = true;
+  // The sets as the centralized critic sees them (ActorCritic::CriticView); unset = as
+  // observed.
+  nn::ActorCriticImpl::CriticSetsFn critic_sets;
 };
 
 /// Statistics of one training iteration (rollout + update).
@@ -281,6 +282,7 @@ CheckpointInfo ReadCheckpointInfo(const std::filesystem::path& path);
 /// `what` names the file in errors.
 nn::ActorCritic LoadModel(const std::string& ppo_archive, const nn::ModelConfig& model,
                           const nn::SetDims& dims, int action_dim, int critic_extra_dim,
-                          bool relative_obs, const std::string& what);
+                          const nn::ActorCriticImpl::CriticSetsFn& critic_sets,
+                          const std::string& what);
 
 }  // namespace counterswarm::rl::ppo
