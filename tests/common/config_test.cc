@@ -94,5 +94,38 @@ TEST(Config, OverridesAndRoundTrip) {
   EXPECT_THROW(ApplyOverride(&t, "novalue"), Error);
 }
 
+struct Numbers {
+  double tenth = 0.1, odd = 40.046, small = 1e-5, whole = 3.0, big = 1e21;
+  float single = 0.1f;
+  std::vector<double> list{0.2, 0.3};
+  template <class V> void Visit(V& v) {
+    v("tenth", tenth); v("odd", odd); v("small", small); v("whole", whole); v("big", big);
+    v("single", single); v("list", list);
+  }
+  void Validate() const {}
+};
+
+// Written configs carry the shortest text that reads back to the same number: no
+// 0.10000000000000001 in a run's config.toml.
+TEST(Config, WritesShortestFloatsThatReadBackExactly) {
+  const std::string text = ToTomlString(Numbers{});
+  for (const char* line : {"tenth = 0.1\n", "odd = 40.046\n", "small = 1e-05\n",
+                           "whole = 3.0\n", "big = 1e+21\n", "single = 0.1\n",
+                           "list = [ 0.2, 0.3 ]\n"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << " not in:\n" << text;
+  }
+  const Numbers back = FromString<Numbers>(text);
+  EXPECT_EQ(back.tenth, 0.1);
+  EXPECT_EQ(back.odd, 40.046);
+  EXPECT_EQ(back.single, 0.1f);
+  EXPECT_EQ(back.list, (std::vector<double>{0.2, 0.3}));
+  // Awkward values (sums with rounding error, tiny, huge, many digits) round-trip bit-exactly.
+  Numbers n;
+  for (double x : {0.1 + 0.2, 1.0 / 3.0, 5e-324, 1.7976931348623157e308, -2.5e-8, 123456.789}) {
+    n.odd = x;
+    EXPECT_EQ(FromString<Numbers>(ToTomlString(n)).odd, x) << ToTomlString(n);
+  }
+}
+
 }  // namespace
 }  // namespace counterswarm::config

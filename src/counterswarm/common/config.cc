@@ -1,7 +1,14 @@
 #define TOML_IMPLEMENTATION
+// toml++ prints floats through std::to_chars (the shortest text that reads back exactly:
+// 0.1, not 0.10000000000000001) only when told to; its default, off for g++ (written
+// before g++ 11 had floating to_chars), prints 17 significant digits. The printing code is
+// compiled in this file only (TOML_HEADER_ONLY=0), so this one define covers every
+// config.toml and replay header the project writes.
+#define TOML_FLOAT_CHARCONV 1
 #include "counterswarm/common/config.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -67,6 +74,14 @@ void ApplyOverride(toml::table* table, std::string_view assignment) {
     node = child->as_table();
     start = dot + 1;
   }
+}
+
+double FloatAsShortestDouble(float x) {
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof(buf), x).ptr;
+  double d = x;
+  std::from_chars(buf, end, d);  // cannot fail on to_chars output; d keeps x if it did
+  return d;
 }
 
 const toml::node* Reader::Claim(std::string_view key) {

@@ -131,6 +131,10 @@ class Reader {
   std::vector<std::string> claimed_;
 };
 
+/// The double whose shortest text is the float's shortest text (0.1f -> 0.1, not
+/// 0.10000000149011612): a float field written as a TOML float reads back as the same float.
+double FloatAsShortestDouble(float x);
+
 /// Writes struct fields into a toml::table (the resolved config of a run directory).
 class Writer {
  public:
@@ -139,7 +143,7 @@ class Writer {
   template <typename T>
   void operator()(std::string_view key, const T& field) {
     if constexpr (std::is_same_v<T, float>) {
-      table_->insert_or_assign(key, static_cast<double>(field));
+      table_->insert_or_assign(key, FloatAsShortestDouble(field));
     } else if constexpr (std::is_same_v<T, uint64_t>) {
       table_->insert_or_assign(key, static_cast<int64_t>(field));
     } else if constexpr (std::is_same_v<T, int>) {
