@@ -23,7 +23,8 @@ void SetupBench(CLI::App& bench) {
     auto args = std::make_shared<std::vector<std::string>>();
     sub->add_option("benchmark_flags", *args,
                     "Google Benchmark flags after --, e.g. -- --benchmark_format=json "
-                    "--benchmark_filter=Cascade --benchmark_out=bench.json");
+                    "--benchmark_filter=Cascade --benchmark_out=bench.json")
+        ->default_str("none");
     const std::string name = suite.name;
     sub->callback([name, args] {
       const int rc = counterswarm::bench::RunSuite(name, *args);

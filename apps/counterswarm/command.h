@@ -15,6 +15,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace counterswarm::app {
 
@@ -43,7 +45,20 @@ struct ConfigOptions {
   std::string config_file;
   std::vector<std::string> overrides;
 };
-void AddConfigOptions(CLI::App& cmd, ConfigOptions* options);
+/// `example` is one of this verb's own keys for the --set help, e.g. "physics.substep_s=0.001".
+void AddConfigOptions(CLI::App& cmd, ConfigOptions* options, const std::string& example);
+
+/// A list option, the one list syntax of every verb: a comma list (--sizes 5,20,50), and the
+/// flag may be repeated (--sizes 5 --sizes 20,50 appends); "--sizes 5 20" is refused
+/// (20 is not an argument of --sizes).
+template <class T>
+CLI::Option* AddListOption(CLI::App& cmd, const std::string& name, std::vector<T>* values,
+                           const std::string& description) {
+  return cmd.add_option(name, *values, description + " (comma list; repeating the flag appends)")
+      ->delimiter(',')
+      ->allow_extra_args(false)
+      ->default_str(values->empty() ? "none" : fmt::format("{}", fmt::join(*values, ",")));
+}
 
 /// A whole number in [lo, hi], checked on the text: CLI11 alone wraps "-1" into a huge
 /// unsigned seed and clamps "99999999999999999999" to INT64_MAX without a word.

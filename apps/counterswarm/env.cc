@@ -8,6 +8,7 @@
 #include "command.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/env/registry/env_registry.h"
+#include "env_config.h"
 
 namespace counterswarm::app {
 namespace {
@@ -17,26 +18,11 @@ struct DescribeOptions {
   ConfigOptions config;
 };
 
-// The env table of a config file: its [env] table when it has one (a run's config.toml or
-// a train preset), else the whole file (an env preset such as configs/perimeter-thesis.toml).
-toml::table EnvTable(const ConfigOptions& o) {
-  toml::table table;
-  if (!o.config_file.empty()) {
-    const toml::table file = config::ParseTomlFile(o.config_file);
-    if (const toml::table* env = file["env"].as_table()) {
-      table = *env;
-    } else {
-      table = file;
-    }
-  }
-  for (const auto& s : o.overrides) config::ApplyOverride(&table, s);
-  return table;
-}
-
 void Describe(const DescribeOptions& o) {
   const env::EnvEntry& entry = env::FindEnv(o.name);
-  const std::string source = o.config.config_file.empty() ? "--set" : o.config.config_file;
-  const auto made = entry.make(EnvTable(o.config), source);
+  const EnvTable env_table =
+      ReadEnvTable(o.config, {}, o.name, TopLevelKeys(entry.resolve(toml::table{}, "defaults")));
+  const auto made = entry.make(env_table.table, env_table.source);
   std::fputs(made->spec().Card().c_str(), stdout);
 }
 
@@ -54,12 +40,13 @@ RegisterCommand env_describe(
     [](CLI::App& cmd) {
       auto o = std::make_shared<DescribeOptions>();
       cmd.add_option("name", o->name, "env name (see `counterswarm env list`)")->required();
-      AddConfigOptions(cmd, &o->config);
+      AddConfigOptions(cmd, &o->config, "env.num_defenders=20");
       cmd.footer(
-          "The card is built from the env's config: --config reads the file's [env] table (or "
-          "the whole file when it has none), --set overrides one key of it, e.g.\n"
-          "  counterswarm env describe perimeter --set num_defenders=20 --set "
-          "observation.max_foes=8");
+          "The card is built from the env's config: --config reads the file's [env] table (a "
+          "train preset or a run's config.toml; [run], [model], [ppo] are ignored), --set "
+          "overrides one key of it, spelled as in the file, e.g.\n"
+          "  counterswarm env describe perimeter --set env.num_defenders=20 --set "
+          "env.observation.max_foes=8");
       cmd.callback([o] { Describe(*o); });
     });
 

@@ -1,21 +1,29 @@
 // `counterswarm fly`: scripted flights of one or more drones in a world (docs/fly.md).
 //
-//   counterswarm fly [--settings FILE] [--mission FILE] [--drones N] [--seed S] [--camera]
-//                    [--set key=value ...] [--threads T] [--out DIR]
+//   counterswarm fly [--settings FILE] [--mission FILE] [--airframe NAME] [--drones N]
+//                    [--seed S] [--camera] [--set key=value ...] [--threads T] [--out DIR]
+//                    [--force]
 //
 // Builds the world of the settings (default: blocks map, one generic quad), flies the
 // mission (default: configs/missions/square.toml, built in), writes a run directory
 // (config.toml, meta.json, replays/flight.json, camera/*.png) and prints a summary table.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "command.h"
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/run_dir.h"
+#include "counterswarm/physics/airframe.h"
 #include "counterswarm/world/fly_session.h"
+#include "counterswarm/world/world.h"
+#include "out_dir.h"
 
 namespace counterswarm::app {
 namespace {
@@ -24,11 +32,13 @@ struct FlyCli {
   ConfigOptions config;        // --config (alias of --settings) and --set
   std::string settings_file;   // --settings
   std::string mission_file;    // --mission
+  std::string airframe;        // --airframe: every vehicle's airframe
   std::string out = "runs/fly";
   int drones = 0;              // 0: the vehicles of the settings
   int64_t seed = -1;           // -1: the settings' seed
   int threads = 0;             // 0: the settings' threads
   bool camera = false;
+  bool force = false;
 };
 
 // config::FromFile, with the file named in range errors that Validate() raises too.
@@ -41,6 +51,109 @@ C Load(const std::string& path, const std::vector<std::string>& overrides) {
     if (what.rfind(path, 0) == 0 || what.rfind("--set", 0) == 0) throw;
     throw Error(path + ": " + what);
   }
+}
+
+// Where vehicle i's airframe name came from, for an unknown-airframe error:
+// "FILE:LINE: vehicles[i].airframe" or "--airframe" (--set cannot reach into [[vehicles]]).
+std::string AirframeSource(const FlyCli& cli, const std::string& settings, size_t i) {
+  if (!cli.airframe.empty()) return "--airframe";
+  const std::string key = fmt::format("vehicles[{}].airframe", i);
+  if (settings.empty()) return key;
+  const toml::table t = config::ParseTomlFile(settings);
+  return config::Where(settings, t["vehicles"][i]["airframe"].node()) + key;
+}
+
+// Loads each vehicle's airframe once, so an unknown name is an error naming where it was
+// given and listing the available airframes (physics::LoadAirframeByName).
+void CheckAirframes(const world::FlyConfig& cfg, const FlyCli& cli, const std::string& settings) {
+  std::map<std::string, bool> seen;
+  for (size_t i = 0; i < cfg.world.vehicles.size(); ++i) {
+    const std::string& name = cfg.world.vehicles[i].airframe;
+    if (!seen.emplace(name, true).second) continue;
+    try {
+      physics::LoadAirframeByName(name);
+    } catch (const Error& e) {
+      // --drones copies vehicle 0, so the name came from there.
+      throw Error(fmt::format("{}: {}", AirframeSource(cli, settings, cli.drones > 0 ? 0 : i),
+                              e.what()));
+    }
+  }
+}
+
+// The straight-line path a drone's mission plans (start, takeoff, goto, velocity legs, land),
+// as the points where each leg ends; hover and yaw do not move it.
+std::vector<std::array<double, 3>> PlannedPath(const world::Mission& mission,
+                                               const world::VehicleSettings& v, double ground_z) {
+  std::array<double, 3> p = v.start_m;
+  p[2] = std::max(p[2], ground_z);
+  std::vector<std::array<double, 3>> path = {p};
+  for (const auto& step : mission.steps) {
+    if (step.action == "takeoff") {
+      p[2] = v.start_m[2] + step.altitude_m;
+    } else if (step.action == "goto") {
+      for (int a = 0; a < 3; ++a) {
+        p[a] = step.target_m[a] + (mission.frame == "start" ? v.start_m[a] : 0.0);
+      }
+    } else if (step.action == "velocity") {
+      for (int a = 0; a < 3; ++a) p[a] += step.velocity_mps[a] * step.duration_s;
+    } else if (step.action == "land") {
+      p[2] = ground_z;
+    } else {
+      continue;
+    }
+    path.push_back(p);
+  }
+  return path;
+}
+
+// A --drones row on the blocks map must fly where no box can be: every point of each
+// drone's planned path inside map.clear_radius_m of the origin or above the tallest box
+// (checked every 0.25 m along the legs). Otherwise a drone may fly into a box.
+// `single` is the settings before the row was made (its first vehicle is the row's model).
+void CheckRowFitsClearArea(const world::FlyConfig& cfg, const world::WorldSettings& single,
+                           int drones) {
+  const auto& map = cfg.world.map;
+  if (drones <= 0 || map.name != "blocks") return;
+  const double top = map.ground_z_m + map.block_height_m[1] + 1.0;  // 1 m margin
+  auto fits = [&](const world::WorldSettings& w, std::string* what) {
+    for (const auto& v : w.vehicles) {
+      const auto path = PlannedPath(cfg.mission, v, map.ground_z_m);
+      for (size_t k = 0; k < path.size(); ++k) {
+        const auto& q = path[k];
+        const auto& from = path[k == 0 ? 0 : k - 1];
+        const double len = std::hypot(q[0] - from[0], q[1] - from[1], q[2] - from[2]);
+        const int samples = 1 + static_cast<int>(len / 0.25);
+        for (int i = 0; i <= samples; ++i) {
+          const double t = static_cast<double>(i) / samples;
+          std::array<double, 3> p;
+          for (int a = 0; a < 3; ++a) p[a] = from[a] + t * (q[a] - from[a]);
+          if (std::hypot(p[0], p[1]) > map.clear_radius_m && p[2] < top) {
+            *what = fmt::format("{} {} ({:.1f}, {:.1f}, {:.1f}) m", v.name,
+                                k == 0 ? "starts at" : "would fly through", p[0], p[1], p[2]);
+            return false;
+          }
+        }
+      }
+    }
+    return true;
+  };
+  std::string what;
+  if (fits(cfg.world, &what)) return;
+  int most = 0;  // the longest row that fits
+  for (int n = drones - 1; n >= 1 && most == 0; --n) {
+    world::WorldSettings w = single;
+    world::MakeDroneRow(&w, n, cfg.fly.spacing_m);
+    std::string ignored;
+    if (fits(w, &ignored)) most = n;
+  }
+  throw Error(fmt::format(
+      "--drones {}: the row does not fit the blocks map's clear area ({} m around the origin, "
+      "map.clear_radius_m; boxes up to {} m tall stand outside it): {}; {} with "
+      "fly.spacing_m = {} and mission '{}'; use fewer drones, a smaller fly.spacing_m, a "
+      "larger map.clear_radius_m or --set map.name=empty",
+      drones, map.clear_radius_m, map.block_height_m[1], what,
+      most > 0 ? fmt::format("at most {} drones fit", most) : std::string("no row fits"),
+      cfg.fly.spacing_m, cfg.mission.name));
 }
 
 void RunFlyCommand(const FlyCli& cli) {
@@ -57,11 +170,21 @@ void RunFlyCommand(const FlyCli& cli) {
     cfg.world.map.seed = static_cast<uint64_t>(cli.seed);
   }
   if (cli.threads > 0) cfg.world.threads = cli.threads;
+  if (!cli.airframe.empty()) {
+    for (auto& v : cfg.world.vehicles) v.airframe = cli.airframe;
+  }
+  const world::WorldSettings single = cfg.world;
   if (cli.drones > 0) world::MakeDroneRow(&cfg.world, cli.drones, cfg.fly.spacing_m);
   if (cli.camera) {
     for (auto& v : cfg.world.vehicles) v.camera.enabled = true;
   }
+  // Everything is checked before anything is printed or written: the config, the
+  // airframes, the row, and the world itself (a start inside a box or out of bounds).
   cfg.Validate();
+  CheckAirframes(cfg, cli, settings);
+  CheckRowFitsClearArea(cfg, single, cli.drones);
+  { const world::World probe(cfg.world); }  // RunFly builds it again; building is cheap
+  PrepareOutDir(cli.out, cli.force);
 
   const std::string resolved = config::ToTomlString(cfg);
   io::RunDir run(cli.out, resolved, CommandLine());
@@ -70,8 +193,16 @@ void RunFlyCommand(const FlyCli& cli) {
   js << toml::json_formatter{config::ToTable(cfg)};
   const nlohmann::json config_json = nlohmann::json::parse(js.str());
 
-  std::printf("counterswarm fly: %zu drone(s), map '%s' (%zu boxes), mission '%s' (%zu steps)\n",
-              cfg.world.vehicles.size(), cfg.world.map.name.c_str(),
+  std::vector<std::string> airframes;  // distinct, in vehicle order
+  for (const auto& v : cfg.world.vehicles) {
+    if (std::find(airframes.begin(), airframes.end(), v.airframe) == airframes.end()) {
+      airframes.push_back(v.airframe);
+    }
+  }
+  std::printf("counterswarm fly: %zu drone(s) (%s), map '%s' (%zu boxes), mission '%s' (%zu "
+              "steps)\n",
+              cfg.world.vehicles.size(), fmt::format("{}", fmt::join(airframes, ", ")).c_str(),
+              cfg.world.map.name.c_str(),
               cfg.world.map.name == "blocks" ? static_cast<size_t>(cfg.world.map.num_blocks) : 0,
               cfg.mission.name.c_str(), cfg.mission.steps.size());
   const world::FlyResult r = world::RunFly(cfg, run.root(), config_json);
@@ -100,22 +231,33 @@ void RunFlyCommand(const FlyCli& cli) {
 
 void SetupFly(CLI::App& cmd) {
   auto cli = std::make_shared<FlyCli>();
-  AddConfigOptions(cmd, &cli->config);
+  const world::WorldSettings d;  // the defaults the flags fall back to (through the settings)
+  AddConfigOptions(cmd, &cli->config, "physics.substep_s=0.001 --set map.num_blocks=40");
   cmd.add_option("--settings", cli->settings_file,
                  "world settings TOML (map, physics, control, vehicles, [fly], [mission]); "
-                 "defaults when omitted (configs/fly-default.toml shows them)")
-      ->check(CLI::ExistingFile);
+                 "configs/fly-default.toml shows every default")
+      ->check(CLI::ExistingFile)
+      ->default_str("none: the built-in defaults");
   cmd.add_option("--mission", cli->mission_file,
-                 "mission script TOML (replaces [mission]; default: the built-in square)")
-      ->check(CLI::ExistingFile);
-  cmd.add_option("--out", cli->out, "run directory")->capture_default_str();
+                 "mission script TOML (replaces [mission])")
+      ->check(CLI::ExistingFile)
+      ->default_str("the built-in square, configs/missions/square.toml");
+  cmd.add_option("--airframe", cli->airframe,
+                 "airframe of every vehicle: a file of data/airframes without .toml "
+                 "(generic_quad, crazyflie2, racer)")
+      ->default_str(fmt::format("the settings' vehicles[].airframe ({})", d.vehicles[0].airframe));
+  cmd.add_option("--out", cli->out, "run directory (refused if it holds files, see --force)");
+  AddForceFlag(cmd, &cli->force);
   cmd.add_option("--drones", cli->drones,
                  "fly N copies of the first vehicle in a row along y (fly.spacing_m apart)")
-      ->check(CLI::Range(1, 10000));
+      ->check(CLI::Range(1, 10000))
+      ->default_str(fmt::format("the settings' vehicles ({})", d.vehicles.size()));
   cmd.add_option("--seed", cli->seed, "seed of the world and of the map (seed, map.seed)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->default_str(fmt::format("the settings' seed ({})", d.seed));
   cmd.add_option("--threads", cli->threads, "threads stepping drones (results do not depend on it)")
-      ->check(CLI::Range(1, 256));
+      ->check(CLI::Range(1, 256))
+      ->default_str(fmt::format("the settings' threads ({})", d.threads));
   cmd.add_flag("--camera", cli->camera,
                "enable every vehicle's camera: depth/segmentation PNGs into DIR/camera/");
   cmd.callback([cli] { RunFlyCommand(*cli); });

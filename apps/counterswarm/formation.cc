@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
@@ -21,6 +22,7 @@
 #include "counterswarm/io/replay.h"
 #include "counterswarm/io/run_dir.h"
 #include "counterswarm/io/svg_plot.h"
+#include "out_dir.h"
 
 namespace counterswarm::app {
 namespace {
@@ -61,20 +63,37 @@ nlohmann::json TomlToJson(const toml::table& t) {
 // ---------------------------------------------------------------------------------------
 struct BenchOptions {
   ConfigOptions config;
-  std::string models = "full,disk:3,disk:10,disk:20,friis_lower,pister_hack";
-  std::string agents = "25,50,100,150,200,250,300";
+  std::vector<std::string> models = {"full", "disk:3", "disk:10", "disk:20", "friis_lower",
+                                     "pister_hack"};
+  std::vector<std::string> agents = {"25", "50", "100", "150", "200", "250", "300"};
   int trials = 100;
   std::string out;
   uint64_t seed = 1;
   int threads = 0;
+  bool force = false;
 };
+
+// The result table printed at the end (as the other benchmarks do): one row per cell.
+std::string BenchTable(const std::vector<env::formation::CellStats>& cells) {
+  std::string t = fmt::format("\n{:<16} {:>6} {:>6} {:>9} {:>11} {:>13} {:>10}\n", "model",
+                              "agents", "trials", "converged", "rounds_mean", "ols_residual",
+                              "in_degree");
+  for (const auto& c : cells) {
+    t += fmt::format("{:<16} {:>6} {:>6} {:>9} {:>11.1f} {:>13.4g} {:>10.1f}\n", c.model,
+                     c.agents, c.trials, c.converged, c.rounds_capped_mean, c.ols_residual.mean,
+                     c.in_degree_mean);
+  }
+  return t;
+}
 
 void Bench(const BenchOptions& o) {
   const FormationConfig base = LoadFormationConfig(o.config);
+  const std::string models = fmt::format("{}", fmt::join(o.models, ","));
+  const std::string agents = fmt::format("{}", fmt::join(o.agents, ","));
   env::formation::GridSpec spec;
   spec.base = base;
-  spec.radios = comms::ParseRadioSpecList(o.models, base.radio);
-  spec.agents = ParseIntList(o.agents, "--agents");
+  spec.radios = comms::ParseRadioSpecList(models, base.radio);
+  spec.agents = ParseIntList(agents, "--agents");
   for (int n : spec.agents)
     ThrowUnless(n >= 2, "--agents: every swarm size must be >= 2 (a line needs two agents), got {}", n);
   ThrowUnless(o.trials >= 1, "--trials must be >= 1, got {}", o.trials);
@@ -85,7 +104,8 @@ void Bench(const BenchOptions& o) {
   std::string resolved = config::ToTomlString(base);
   resolved = fmt::format(
       "# formation bench: models = \"{}\", agents = \"{}\", trials = {}, seed = {}, threads = {}\n",
-      o.models, o.agents, o.trials, o.seed, threads) + resolved;
+      models, agents, o.trials, o.seed, threads) + resolved;
+  PrepareOutDir(o.out, o.force);
   io::RunDir run(o.out, resolved, CommandLine());
   ThreadPool pool(threads);
   const int64_t total = static_cast<int64_t>(spec.radios.size()) * spec.agents.size() * spec.trials;
@@ -129,6 +149,10 @@ void Bench(const BenchOptions& o) {
   for (const auto& c : cells) not_converged += c.not_converged;
   run.Finish({{"wall_seconds", wall}, {"threads", threads}, {"trials_total", total},
               {"not_converged_total", not_converged}});
+  fmt::print("{}", BenchTable(cells));
+  fmt::print("rounds_mean counts a trial that did not converge as {} rounds (max_rounds); "
+             "ols_residual is the mean sum of squared vertical residuals\n",
+             base.max_rounds);
   fmt::print("wrote {}/formation.csv, residual_vs_agents.svg, rounds_vs_agents.svg "
              "({} cells, {} trials, {} not converged, {:.1f} s)\n",
              root.string(), cells.size(), total, not_converged, wall);
@@ -141,6 +165,7 @@ struct RunOptions {
   int agents = 0;     // 0 = the config's agents
   uint64_t seed = 1;
   std::string out;
+  bool force = false;
 };
 
 void RunOne(const RunOptions& o) {
@@ -148,6 +173,7 @@ void RunOne(const RunOptions& o) {
   if (!o.model.empty()) c.radio = comms::ParseRadioSpec(o.model, c.radio);
   if (o.agents != 0) c.agents = o.agents;
   c.Validate();
+  PrepareOutDir(o.out, o.force);
   io::RunDir run(o.out, config::ToTomlString(c), CommandLine());
   env::formation::FormationSim sim(c, o.seed);
   const int n = c.agents;
@@ -197,17 +223,17 @@ RegisterCommand bench_cmd(
     "Line-formation benchmark: every (radio model, N) cell over seeded trials; CSV + SVG plots",
     [](CLI::App& cmd) {
       auto o = std::make_shared<BenchOptions>();
-      AddConfigOptions(cmd, &o->config);
-      cmd.add_option("--models", o->models,
-                     "comma-separated radio specs: full, disk:R, friis_upper, friis_average, "
-                     "friis_lower, pister_hack, k_nearest:K, log_distance[:n]")
-          ->capture_default_str();
-      cmd.add_option("--agents", o->agents, "comma-separated swarm sizes")->capture_default_str();
-      cmd.add_option("--trials", o->trials, "seeded trials per cell")->capture_default_str();
-      cmd.add_option("--out", o->out, "output run directory")->required();
-      cmd.add_option("--seed", o->seed, "base seed")->capture_default_str();
-      cmd.add_option("--threads", o->threads, "worker threads (0 = COUNTERSWARM_THREADS or all cores)")
-          ->capture_default_str();
+      AddConfigOptions(cmd, &o->config, "max_rounds=200 --set radio.latency_rounds=1");
+      AddListOption(cmd, "--models", &o->models,
+                    "radio specs: full, disk:R, friis_upper, friis_average, friis_lower, "
+                    "pister_hack, k_nearest:K, log_distance[:n]");
+      AddListOption(cmd, "--agents", &o->agents, "swarm sizes");
+      cmd.add_option("--trials", o->trials, "seeded trials per cell");
+      cmd.add_option("--out", o->out, "output run directory (refused if it holds files, see "
+                     "--force)")->required();
+      AddForceFlag(cmd, &o->force);
+      cmd.add_option("--seed", o->seed, "base seed");
+      cmd.add_option("--threads", o->threads, "worker threads (0 = COUNTERSWARM_THREADS or all cores)");
       cmd.callback([o] { Bench(*o); });
     });
 
@@ -215,12 +241,15 @@ RegisterCommand run_cmd(
     "formation", "run", "One line-formation trial, recorded as a replay (replays/formation.json)",
     [](CLI::App& cmd) {
       auto o = std::make_shared<RunOptions>();
-      AddConfigOptions(cmd, &o->config);
-      cmd.add_option("--model", o->model, "radio spec, e.g. full, disk:3, pister_hack "
-                                          "(default: the config's [radio] table)");
-      cmd.add_option("--agents", o->agents, "number of agents (default: the config's agents)");
-      cmd.add_option("--seed", o->seed, "trial seed")->capture_default_str();
-      cmd.add_option("--out", o->out, "output run directory")->required();
+      AddConfigOptions(cmd, &o->config, "max_rounds=200 --set radio.latency_rounds=1");
+      cmd.add_option("--model", o->model, "radio spec, e.g. full, disk:3, pister_hack")
+          ->default_str("the config's [radio] table");
+      cmd.add_option("--agents", o->agents, "number of agents")
+          ->default_str(fmt::format("the config's agents ({})", FormationConfig{}.agents));
+      cmd.add_option("--seed", o->seed, "trial seed");
+      cmd.add_option("--out", o->out, "output run directory (refused if it holds files, see "
+                     "--force)")->required();
+      AddForceFlag(cmd, &o->force);
       cmd.callback([o] { RunOne(*o); });
     });
 

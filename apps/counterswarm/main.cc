@@ -25,11 +25,15 @@ std::string g_command_line;
 }
 const std::string& CommandLine() { return g_command_line; }
 
-void AddConfigOptions(CLI::App& cmd, ConfigOptions* options) {
-  cmd.add_option("--config", options->config_file, "TOML config file (defaults when omitted)")
-      ->check(CLI::ExistingFile);
+void AddConfigOptions(CLI::App& cmd, ConfigOptions* options, const std::string& example) {
+  cmd.add_option("--config", options->config_file, "TOML config file")
+      ->check(CLI::ExistingFile)
+      ->default_str("none: the built-in defaults");
   cmd.add_option("--set", options->overrides,
-                 "override one config key, e.g. --set physics.substep_s=0.001 (repeatable)");
+                 "override one config key, spelled as in the config file, e.g. --set " + example +
+                     " (repeatable)")
+      ->allow_extra_args(false)
+      ->default_str("none");
 }
 
 // Debian's OpenBLAS 0.3.21 does not know this generation of CPUs and picks older kernels
@@ -54,6 +58,9 @@ int main(int argc, char** argv) {
   CLI::App cli{"counterswarm: counter-drone swarm research toolkit (simulation, RL, radio models)"};
   cli.set_version_flag("--version", std::string("counterswarm ") + COUNTERSWARM_VERSION);
   cli.require_subcommand(1);
+  // --help shows every option's default (subcommands inherit this); options whose default
+  // is "take it from the config" say so with their own default_str.
+  cli.option_defaults()->always_capture_default();
 
   auto entries = app::CommandRegistry();
   std::stable_sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) {

@@ -25,6 +25,7 @@
 #include "counterswarm/eval/perimeter_eval.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
+#include "out_dir.h"
 
 namespace counterswarm::app {
 namespace {
@@ -44,10 +45,13 @@ struct TrainOptions {
   int torch_threads = 0;
   std::string out;
   bool resume = false;
+  bool force = false;
   bool quiet = false;
 };
 
 void RunTrain(const TrainOptions& o, CLI::App& cmd) {
+  ThrowUnless(!(o.resume && o.force), "give --resume (continue the run in --out) or --force "
+              "(replace it), not both");
   // Precedence: defaults < --config (or the run's own config.toml on --resume) < --set < flags.
   std::string base = o.config.config_file;
   if (base.empty() && o.resume && fs::exists(fs::path(o.out) / "config.toml")) {
@@ -62,6 +66,7 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
   if (cmd.count("--seed")) c.run.seed = o.seed;
   if (cmd.count("--torch-threads")) c.run.torch_threads = o.torch_threads;
   c.Validate();
+  if (!o.resume) PrepareOutDir(o.out, o.force, /*resume_hint=*/true);
   const auto t0 = std::chrono::steady_clock::now();
   const auto s = rl::ppo::Train(c, o.out, o.resume, CommandLine(), !o.quiet);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -85,22 +90,34 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
 
 void SetupTrain(CLI::App& cmd) {
   auto o = std::make_shared<TrainOptions>();
-  AddConfigOptions(cmd, &o->config);
-  cmd.add_option("--embedding", o->embedding, "state embedding: concat, mean or attention")
-      ->check(CLI::IsMember({"concat", "mean", "attention"}));
+  AddConfigOptions(cmd, &o->config, "ppo.learning_rate=5e-4 --set env.observation.max_foes=8");
+  const TrainConfig d;  // the defaults the flags fall back to (through the config)
+  auto from_config = [](const auto& v) { return fmt::format("the config's ({})", v); };
+  cmd.add_option("--embedding", o->embedding, "state embedding: concat, mean or attention "
+                 "(model.embedding.kind)")
+      ->check(CLI::IsMember({"concat", "mean", "attention"}))
+      ->default_str(from_config(d.model.embedding.kind));
   cmd.add_option("--defenders", o->defenders, "number of defenders (env.num_defenders)")
-      ->check(IntegerIn(1, 1'000'000));
+      ->check(IntegerIn(1, 1'000'000))
+      ->default_str(from_config(d.env.num_defenders));
   cmd.add_option("--attackers", o->attackers, "number of attackers (env.num_attackers)")
-      ->check(IntegerIn(1, 1'000'000));
+      ->check(IntegerIn(1, 1'000'000))
+      ->default_str(from_config(d.env.num_attackers));
   cmd.add_option("--steps", o->steps,
                  "env steps to train for (run.total_env_steps; rounded up to whole rollouts "
                  "of ppo.num_envs x ppo.rollout_steps)")
-      ->check(IntegerIn(1, int64_t{1} << 50));
-  cmd.add_option("--seed", o->seed, "seed (run.seed)")->check(IntegerIn(0, INT64_MAX));
+      ->check(IntegerIn(1, int64_t{1} << 50))
+      ->default_str(from_config(d.run.total_env_steps));
+  cmd.add_option("--seed", o->seed, "seed (run.seed)")
+      ->check(IntegerIn(0, INT64_MAX))
+      ->default_str(from_config(d.run.seed));
   cmd.add_option("--torch-threads", o->torch_threads, "libtorch threads (run.torch_threads)")
-      ->check(IntegerIn(1, 256));
-  cmd.add_option("--out", o->out, "run directory")->required();
+      ->check(IntegerIn(1, 256))
+      ->default_str(from_config(d.run.torch_threads));
+  cmd.add_option("--out", o->out, "run directory (a non-empty one is refused unless --resume "
+                 "or --force)")->required();
   cmd.add_flag("--resume", o->resume, "continue the run in --out from checkpoints/latest.ckpt");
+  AddForceFlag(cmd, &o->force);
   cmd.add_flag("--quiet", o->quiet, "no progress line");
   cmd.callback([o, &cmd] { RunTrain(*o, cmd); });
 }
@@ -186,30 +203,22 @@ void SetupEval(CLI::App& cmd) {
   auto o = std::make_shared<EvalOptions>();
   auto& p = o->plan;
   cmd.add_option("run_dir", o->run_dir, "run directory written by perimeter train")->required();
-  cmd.add_option("--checkpoint", o->checkpoint,
-                 "checkpoint file (default RUN_DIR/checkpoints/latest.ckpt)");
+  cmd.add_option("--checkpoint", o->checkpoint, "checkpoint file")
+      ->default_str("RUN_DIR/checkpoints/latest.ckpt");
   cmd.add_option("--episodes", p.episodes, "episodes per scenario at <= 20 agents per side "
-                 "(fewer for bigger swarms)")
-      ->capture_default_str();
+                 "(fewer for bigger swarms)");
   cmd.add_option("--seed", p.seed, "seed of the evaluation episodes")
-      ->check(IntegerIn(0, INT64_MAX))
-      ->capture_default_str();
-  cmd.add_option("--sizes", p.sizes,
-                 "other swarm sizes N (N v N) to evaluate, e.g. 5,20,50,100,1000 (1000 v 1000 "
-                 "adds about a minute)")
-      ->delimiter(',')
-      ->capture_default_str();
+      ->check(IntegerIn(0, INT64_MAX));
+  AddListOption(cmd, "--sizes", &p.sizes,
+                "other swarm sizes N (N v N) to evaluate, e.g. 5,20,50,100,1000 (1000 v 1000 "
+                "adds about a minute)");
   cmd.add_option("--max-set", p.max_set, "k-nearest cap on each observed set for swarms with "
-                 "more than this many (0 = never cap)")
-      ->capture_default_str();
-  cmd.add_option("--replays", o->replays, "replays per attacker strategy to record")
-      ->capture_default_str();
+                 "more than this many (0 = never cap)");
+  cmd.add_option("--replays", o->replays, "replays per attacker strategy to record");
   cmd.add_flag("--no-baselines", o->no_baselines, "skip the random/greedy/hungarian rows");
-  cmd.add_option("--radios", p.radios,
-                 "radio models for teammate messages at the trained size (comms specs, e.g. "
-                 "full,disk:3,pister_hack; 'none' for no radio rows)")
-      ->delimiter(',')
-      ->capture_default_str();
+  AddListOption(cmd, "--radios", &p.radios,
+                "radio models for teammate messages at the trained size (comms specs, e.g. "
+                "full,disk:3,pister_hack; 'none' for no radio rows)");
   cmd.add_flag("!--no-sampled", p.sampled,
                "skip the rows of the sampled policy (actions drawn from the policy instead of "
                "its mean action)");

@@ -9,6 +9,7 @@
 #include "counterswarm/baselines/perimeter_baselines.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/env/perimeter/perimeter_replay.h"
+#include "env_config.h"
 
 namespace counterswarm::app {
 namespace {
@@ -24,15 +25,27 @@ struct BaselinesOptions {
   std::string replay_dir;
 };
 
+// The env of --config / --set in the layout every perimeter verb reads ([env], env.KEY).
+env::perimeter::PerimeterConfig LoadEnv(const BaselinesOptions& o) {
+  using env::perimeter::PerimeterConfig;
+  std::vector<std::string> flags;
+  if (o.defenders != -1) flags.push_back("env.num_defenders=" + std::to_string(o.defenders));
+  if (o.attackers != -1) flags.push_back("env.num_attackers=" + std::to_string(o.attackers));
+  if (!o.strategy.empty()) flags.push_back("env.attackers.strategy=\"" + o.strategy + "\"");
+  std::vector<std::string> keys;
+  for (const auto& [key, node] : config::ToTable(PerimeterConfig{})) keys.emplace_back(key.str());
+  const EnvTable env_table = ReadEnvTable(o.config, flags, "perimeter", keys);
+  PerimeterConfig cfg;
+  config::Reader reader(env_table.table, env_table.source, "env.");
+  cfg.Visit(reader);
+  reader.Finish();
+  cfg.Validate();
+  return cfg;
+}
+
 void RunBaselines(const BaselinesOptions& o) {
   using namespace counterswarm::env::perimeter;
-  std::vector<std::string> overrides = o.config.overrides;
-  if (o.defenders != -1) overrides.push_back("num_defenders=" + std::to_string(o.defenders));
-  if (o.attackers != -1) overrides.push_back("num_attackers=" + std::to_string(o.attackers));
-  if (!o.strategy.empty()) overrides.push_back("attackers.strategy=\"" + o.strategy + "\"");
-  const PerimeterConfig cfg = o.config.config_file.empty()
-                                  ? config::FromOverrides<PerimeterConfig>(overrides)
-                                  : config::FromFile<PerimeterConfig>(o.config.config_file, overrides);
+  const PerimeterConfig cfg = LoadEnv(o);
   ThrowUnless(o.episodes >= 1, "--episodes must be >= 1, got {}", o.episodes);
   for (const auto& b : o.baselines) baselines::MakeBaselinePolicy(b);  // validates names
   std::printf("perimeter baselines: %d v %d, strategy %s, %d episodes, seed %llu\n",
@@ -64,23 +77,23 @@ void RunBaselines(const BaselinesOptions& o) {
 RegisterCommand reg("perimeter", "baselines",
                     "Scripted defenders (random, greedy, hungarian) over seeded episodes",
                     [](CLI::App& cmd) {
-                      auto o = std::make_shared<BaselinesOptions>();
-                      AddConfigOptions(cmd, &o->config);
-                      cmd.add_option("--defenders", o->defenders, "defenders (overrides num_defenders)");
-                      cmd.add_option("--attackers", o->attackers, "attackers (overrides num_attackers)");
-                      cmd.add_option("--episodes", o->episodes, "seeded episodes per baseline")
-                          ->capture_default_str();
-                      cmd.add_option("--seed", o->seed, "episode k resets from Rng(seed, k)")
-                          ->capture_default_str();
-                      cmd.add_option("--strategy", o->strategy,
-                                     "attacker strategy: straight | spread | swerve");
-                      cmd.add_option("--baselines", o->baselines,
-                                     "which baselines (random greedy hungarian)")
-                          ->capture_default_str();
-                      cmd.add_option("--replay", o->replay_dir,
-                                     "write one sample replay per baseline into DIR");
-                      cmd.callback([o] { RunBaselines(*o); });
-                    });
+  auto o = std::make_shared<BaselinesOptions>();
+  AddConfigOptions(cmd, &o->config, "env.attackers.strategy=swerve");
+  const env::perimeter::PerimeterConfig defaults;
+  cmd.add_option("--defenders", o->defenders, "defenders (env.num_defenders)")
+      ->default_str(fmt::format("the config's ({})", defaults.num_defenders));
+  cmd.add_option("--attackers", o->attackers, "attackers (env.num_attackers)")
+      ->default_str(fmt::format("the config's ({})", defaults.num_attackers));
+  cmd.add_option("--episodes", o->episodes, "seeded episodes per baseline");
+  cmd.add_option("--seed", o->seed, "episode k resets from Rng(seed, k)");
+  cmd.add_option("--strategy", o->strategy,
+                 "attacker strategy: straight | spread | swerve (env.attackers.strategy)")
+      ->default_str(fmt::format("the config's ({})", defaults.attackers.strategy));
+  AddListOption(cmd, "--baselines", &o->baselines, "baselines: random, greedy, hungarian");
+  cmd.add_option("--replay", o->replay_dir, "write one sample replay per baseline into DIR")
+      ->default_str("none");
+  cmd.callback([o] { RunBaselines(*o); });
+});
 
 }  // namespace
 }  // namespace counterswarm::app

@@ -19,6 +19,7 @@
 #include "counterswarm/eval/wilson_interval.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/rl/ppo/env_ppo.h"
+#include "out_dir.h"
 
 namespace counterswarm::app {
 namespace {
@@ -32,10 +33,13 @@ struct TrainOptions {
   int64_t seed = 0;
   std::string out;
   bool resume = false;
+  bool force = false;
   bool quiet = false;
 };
 
 void RunTrain(const TrainOptions& o, CLI::App& cmd) {
+  ThrowUnless(!(o.resume && o.force), "give --resume (continue the run in --out) or --force "
+              "(replace it), not both");
   // Precedence: defaults < --config (or the run's own config.toml on --resume) < --set < flags.
   std::string base = o.config.config_file;
   if (base.empty() && o.resume && fs::exists(fs::path(o.out) / "config.toml")) {
@@ -47,6 +51,7 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
   if (cmd.count("--steps")) config::ApplyOverride(&t, fmt::format("run.total_env_steps={}", o.steps));
   if (cmd.count("--seed")) config::ApplyOverride(&t, fmt::format("run.seed={}", o.seed));
   const auto c = rl::ppo::LoadEnvTrainConfig(t, base.empty() ? "--set" : base);
+  if (!o.resume) PrepareOutDir(o.out, o.force, /*resume_hint=*/true);
   const auto s = rl::ppo::TrainEnv(c, o.out, o.resume, CommandLine(), !o.quiet);
   std::printf("train %s: %lld env steps, team reward %.2f, win rate %.2f (latest %lld env "
               "steps), %.1f s -> %s\nnext: counterswarm eval %s\n",
@@ -58,14 +63,21 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
 RegisterCommand train_command("", "train", "Train PPO on any registered env (counterswarm env list)",
                               [](CLI::App& cmd) {
   auto o = std::make_shared<TrainOptions>();
-  AddConfigOptions(cmd, &o->config);
-  cmd.add_option("--env", o->env, "env name (env.name)");
+  AddConfigOptions(cmd, &o->config, "env.reward.alive=0.1 --set ppo.num_envs=32");
+  const rl::ppo::RunConfig run;
+  cmd.add_option("--env", o->env, "env name (env.name; counterswarm env list)")
+      ->default_str("the config's env.name (required)");
   cmd.add_option("--steps", o->steps, "env steps to train for (run.total_env_steps; rounded up "
                  "to whole rollouts of ppo.num_envs x ppo.rollout_steps)")
-      ->check(IntegerIn(1, int64_t{1} << 50));
-  cmd.add_option("--seed", o->seed, "seed (run.seed)")->check(IntegerIn(0, INT64_MAX));
-  cmd.add_option("--out", o->out, "run directory")->required();
+      ->check(IntegerIn(1, int64_t{1} << 50))
+      ->default_str(fmt::format("the config's ({})", run.total_env_steps));
+  cmd.add_option("--seed", o->seed, "seed (run.seed)")
+      ->check(IntegerIn(0, INT64_MAX))
+      ->default_str(fmt::format("the config's ({})", run.seed));
+  cmd.add_option("--out", o->out, "run directory (a non-empty one is refused unless --resume "
+                 "or --force)")->required();
   cmd.add_flag("--resume", o->resume, "continue the run in --out from checkpoints/latest.ckpt");
+  AddForceFlag(cmd, &o->force);
   cmd.add_flag("--quiet", o->quiet, "no progress line");
   cmd.footer("Example: counterswarm train --env flight --config configs/flight-ppo.toml "
              "--seed 1 --out runs/flight-s1");
@@ -131,13 +143,11 @@ RegisterCommand eval_command("", "eval", "Evaluate a `counterswarm train` run on
                              [](CLI::App& cmd) {
   auto o = std::make_shared<EvalOptions>();
   cmd.add_option("run_dir", o->run_dir, "run directory written by counterswarm train")->required();
-  cmd.add_option("--checkpoint", o->checkpoint,
-                 "checkpoint file (default RUN_DIR/checkpoints/latest.ckpt)");
-  cmd.add_option("--episodes", o->episodes, "episodes (env k of the batch plays episode k)")
-      ->capture_default_str();
+  cmd.add_option("--checkpoint", o->checkpoint, "checkpoint file")
+      ->default_str("RUN_DIR/checkpoints/latest.ckpt");
+  cmd.add_option("--episodes", o->episodes, "episodes (env k of the batch plays episode k)");
   cmd.add_option("--seed", o->seed, "seed of the evaluation episodes")
-      ->check(IntegerIn(0, INT64_MAX))
-      ->capture_default_str();
+      ->check(IntegerIn(0, INT64_MAX));
   cmd.callback([o] { RunEval(*o); });
 });
 

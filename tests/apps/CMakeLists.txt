@@ -35,6 +35,17 @@ cs_cli_test(cli_help --expect-output "^Usage: .*counterswarm" --expect-output "^
             --expect-output "^  perimeter " --expect-output "^  formation " -- --help)
 cs_cli_test(cli_help_verb --expect-output "^Usage: .*fly" --expect-output "--drones"
             -- fly --help)
+# --help shows every option's default, and a --set example of the verb's own keys.
+cs_cli_test(cli_help_defaults_fly --expect-output "--out TEXT=runs/fly "
+            --expect-output "--drones INT.*=the settings' vehicles \\(1\\)"
+            --expect-output "--set physics\\.substep_s=" -- fly --help)
+cs_cli_test(cli_help_defaults_baselines --expect-output "--episodes INT=1000 "
+            --expect-output "--baselines TEXT=random,greedy,hungarian "
+            --expect-output "--set env\\.attackers\\.strategy=" --forbid-output "physics"
+            -- perimeter baselines --help)
+cs_cli_test(cli_help_defaults_formation --expect-output "--trials INT=100 "
+            --expect-output "--models TEXT=full,disk:3," --forbid-output "physics"
+            -- formation bench --help)
 if(TARGET cs_rl_ppo)  # without libtorch `perimeter train` is a stub that says why
   cs_cli_test(cli_help_perimeter_train --expect-output "^Usage: .*train"
               --expect-output "--embedding" -- perimeter train --help)
@@ -53,6 +64,7 @@ if(TARGET cs_world)
   cs_cli_test(cli_fly_default --expect-output "^mission completed: all drones$"
               --forbid-output "error" --out-dir ${runs}/fly-default ${fly_files}
               -- fly --drones 2 --out ${runs}/fly-default)
+  set_tests_properties(cli_fly_default PROPERTIES FIXTURES_SETUP fly_run)
   cs_cli_test(cli_fly_example_files --expect-output "^mission completed: all drones$"
               --expect-output "^camera: [0-9]+ PNG files"
               --out-dir ${runs}/fly-files ${fly_files} --expect-file camera/*.png:png
@@ -69,6 +81,63 @@ if(TARGET cs_world)
   cs_cli_test(cli_fly_bad_threads ${bad} --expect-stderr "^counterswarm: error: .*--threads"
               --out-dir ${runs}/fly-bad-threads --expect-no-file "*"
               -- fly --threads 0 --out ${runs}/fly-bad-threads)
+  # --airframe picks every vehicle's airframe; an unknown one names where it was given and
+  # lists the available ones, before anything is printed or written.
+  cs_cli_test(cli_fly_airframe --expect-output "^counterswarm fly: 1 drone\\(s\\) \\(racer\\)"
+              --expect-output "^mission completed: all drones$"
+              --out-dir ${runs}/fly-airframe ${fly_files}
+              -- fly --airframe racer --out ${runs}/fly-airframe)
+  cs_cli_test(cli_fly_unknown_airframe ${bad}
+              --expect-stderr "^counterswarm: error: --airframe: unknown airframe 'nosuch'.*available .*generic_quad"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-bad-airframe --expect-no-file "*"
+              -- fly --airframe nosuch --out ${runs}/fly-bad-airframe)
+  cs_cli_test(cli_fly_unknown_airframe_file ${bad}
+              --expect-stderr "^counterswarm: error: .*unknown-airframe\\.toml:3: vehicles\\[0\\]\\.airframe: unknown airframe 'no_such_frame'"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-bad-airframe-file
+              --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/unknown-airframe.toml
+                 --out ${runs}/fly-bad-airframe-file)
+  # A --drones row that leaves the blocks map's clear area is refused (it would fly into boxes).
+  cs_cli_test(cli_fly_row_too_long ${bad}
+              --expect-stderr "^counterswarm: error: --drones 20: the row does not fit .*at most [0-9]+ drones fit"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-row --expect-no-file "*"
+              -- fly --drones 20 --out ${runs}/fly-row)
+endif()
+
+# One output-directory policy (README "The command line"): a verb that writes a run
+# directory refuses a non-empty --out unless --force, which replaces a previous run
+# directory (and only one: never a folder counterswarm did not write).
+if(TARGET cs_world)
+  cs_cli_test(cli_fly_out_exists ${bad}
+              --expect-stderr "^counterswarm: error: --out .*fly-exists already exists and is not empty. pass --force"
+              --out-dir ${runs}/fly-exists --copy-from ${runs}/fly-default
+              --expect-file meta.json:meta --expect-file replays/flight.json:replay=fly
+              -- fly --drones 2 --out ${runs}/fly-exists)
+  cs_cli_test(cli_fly_out_force --expect-output "^mission completed: all drones$"
+              --out-dir ${runs}/fly-force --copy-from ${runs}/formation-run
+              ${fly_files} --expect-no-file replays/formation.json
+              -- fly --force --out ${runs}/fly-force)
+  cs_cli_test(cli_fly_out_force_not_run ${bad}
+              --expect-stderr "^counterswarm: error: --force: .*not a counterswarm run directory"
+              --out-dir ${runs}/fly-force-other --copy-from ${CMAKE_SOURCE_DIR}/configs/missions
+              --expect-file square.toml:file --expect-no-file meta.json
+              -- fly --force --out ${runs}/fly-force-other)
+  set_tests_properties(cli_fly_out_exists PROPERTIES FIXTURES_REQUIRED fly_run)
+  set_tests_properties(cli_fly_out_force PROPERTIES FIXTURES_REQUIRED formation_run)
+endif()
+if(TARGET cs_env_formation)
+  cs_cli_test(cli_formation_run_exists ${bad}
+              --expect-stderr "^counterswarm: error: --out .*formation-exists already exists and is not empty. pass --force"
+              --out-dir ${runs}/formation-exists --copy-from ${runs}/formation-run
+              --expect-file replays/formation.json:replay=formation
+              -- formation run --agents 10 --out ${runs}/formation-exists)
+  cs_cli_test(cli_formation_bench_exists ${bad}
+              --expect-stderr "^counterswarm: error: --out .*formation-bench-exists already exists and is not empty. pass --force"
+              --out-dir ${runs}/formation-bench-exists --copy-from ${runs}/formation-run
+              --expect-file replays/formation.json:replay=formation --expect-no-file formation.csv
+              -- formation bench --agents 10 --trials 1 --out ${runs}/formation-bench-exists)
+  set_tests_properties(cli_formation_run_exists cli_formation_bench_exists
+                       PROPERTIES FIXTURES_REQUIRED formation_run)
 endif()
 
 # Perimeter and formation verbs end to end (tiny budgets; each a few seconds).
@@ -80,6 +149,23 @@ if(TARGET cs_baselines)
               --expect-file perimeter-greedy.json:replay=perimeter
               --expect-file perimeter-hungarian.json:replay=perimeter
               -- perimeter baselines --episodes 20 --seed 3 --replay ${runs}/perimeter-baselines)
+  # One list syntax: comma lists, and a repeated flag appends; space-separated is refused.
+  cs_cli_test(cli_perimeter_baselines_list --expect-output "^random +[0-9]"
+              --expect-output "^hungarian +[0-9]" --forbid-output "^greedy"
+              -- perimeter baselines --episodes 2 --baselines random --baselines hungarian)
+  cs_cli_test(cli_perimeter_baselines_comma --expect-output "^random +[0-9]"
+              --expect-output "^greedy +[0-9]" --forbid-output "^hungarian"
+              -- perimeter baselines --episodes 2 --baselines random,greedy)
+  cs_cli_test(cli_perimeter_baselines_spaces ${bad}
+              --expect-stderr "^counterswarm: error: .*not expected.*greedy"
+              -- perimeter baselines --episodes 2 --baselines random greedy)
+  # The env lives in [env] for every perimeter verb: a root-level env key says where it goes.
+  cs_cli_test(cli_perimeter_baselines_root_key ${bad}
+              --expect-stderr "^counterswarm: error: --set: 'num_defenders' is a key of the perimeter env: it belongs in the \\[env\\] table"
+              -- perimeter baselines --episodes 2 --set num_defenders=3)
+  cs_cli_test(cli_perimeter_baselines_env_key --expect-output "^perimeter baselines: 3 v 10, strategy swerve"
+              -- perimeter baselines --episodes 2 --baselines greedy --set env.num_defenders=3
+                 --set env.attackers.strategy=swerve)
   cs_cli_test(cli_perimeter_baselines_bad ${bad} --expect-stderr "^counterswarm: error: .*attackers"
               --out-dir ${runs}/perimeter-baselines-bad --expect-no-file "*"
               -- perimeter baselines --attackers 0 --replay ${runs}/perimeter-baselines-bad)
@@ -90,15 +176,18 @@ if(TARGET cs_env_formation)
               --out-dir ${runs}/formation-run --expect-file config.toml:file
               --expect-file meta.json:meta --expect-file replays/formation.json:replay=formation
               -- formation run --model disk:10 --agents 25 --seed 2 --out ${runs}/formation-run)
+  set_tests_properties(cli_formation_run PROPERTIES FIXTURES_SETUP formation_run)
   cs_cli_test(cli_formation_bad_model ${bad} --expect-stderr "^counterswarm: error: .*nosuchradio"
               --out-dir ${runs}/formation-bad --expect-no-file "*"
               -- formation run --model nosuchradio --out ${runs}/formation-bad)
   cs_cli_test(cli_formation_bench --expect-output "^wrote .*formation.csv"
+              --expect-output "^model +agents +trials +converged +rounds_mean"
+              --expect-output "^full +10 +2 +[0-2] " --expect-output "^disk:3 +20 +2 +[0-2] "
               --out-dir ${runs}/formation-bench --expect-file meta.json:meta
               --expect-file "formation.csv:csv=model,agents,trials,converged,not_converged,rounds_mean"
               --expect-file residual_vs_agents.svg:svg --expect-file rounds_vs_agents.svg:svg
-              -- formation bench --models full,disk:3 --agents 10,20 --trials 2 --threads 2
-                 --out ${runs}/formation-bench)
+              -- formation bench --models full --models disk:3 --agents 10,20 --trials 2
+                 --threads 2 --out ${runs}/formation-bench)
   cs_cli_test(cli_formation_bench_bad ${bad}
               --expect-stderr "^counterswarm: error: --agents: 'x' is not a whole number"
               --out-dir ${runs}/formation-bench-bad --expect-no-file "*"
@@ -119,10 +208,14 @@ if(TARGET cs_rl_ppo)
               -- perimeter train --embedding mean --defenders 2 --attackers 2
                  --steps 4096 --seed 1 --quiet --out ${run})
   set_tests_properties(cli_perimeter_train PROPERTIES FIXTURES_SETUP perimeter_run)
-  cs_cli_test(cli_perimeter_train_exists ${bad} --expect-stderr "already holds a run"
+  cs_cli_test(cli_perimeter_train_exists ${bad}
+              --expect-stderr "already exists and is not empty. pass --resume to continue the run in it, --force to replace it"
               --files-in ${run} ${train_files}
               -- perimeter train --embedding mean --defenders 2 --attackers 2
                  --steps 4096 --out ${run})
+  cs_cli_test(cli_perimeter_train_resume_and_force ${bad} --expect-stderr "--resume .* or --force .*not both"
+              --files-in ${run} ${train_files}
+              -- perimeter train --resume --force --out ${run})
   cs_cli_test(cli_perimeter_train_bad ${bad} --expect-stderr "^counterswarm: error: .*--embedding"
               --out-dir ${runs}/perimeter-train-bad --expect-no-file "*"
               -- perimeter train --embedding lstm --out ${runs}/perimeter-train-bad)
@@ -173,7 +266,7 @@ if(TARGET cs_rl_ppo)
   cs_cli_test(cli_perimeter_train_bad_steps ${bad} --expect-stderr "^counterswarm: error: .*--steps"
               --out-dir ${runs}/perimeter-train-bad-steps --expect-no-file "*"
               -- perimeter train --steps 99999999999999999999 --out ${runs}/perimeter-train-bad-steps)
-  set_tests_properties(cli_perimeter_train_exists cli_perimeter_eval cli_perimeter_eval_bad_radio
+  set_tests_properties(cli_perimeter_train_exists cli_perimeter_train_resume_and_force cli_perimeter_eval cli_perimeter_eval_bad_radio
                        cli_perimeter_curves cli_perimeter_curves_one_run cli_perimeter_eval_bad_sizes
                        PROPERTIES FIXTURES_REQUIRED perimeter_run)
 
@@ -209,7 +302,7 @@ cs_cli_test(cli_env_describe_perimeter --expect-output "^env perimeter$"
             --expect-output "^agents per env: 20 "
             --expect-output "^  mates +set +19 x 2 "
             --expect-output "^  foe_mask +mask +20 "
-            -- env describe perimeter --set num_defenders=20 --set num_attackers=20)
+            -- env describe perimeter --set env.num_defenders=20 --set env.num_attackers=20)
 cs_cli_test(cli_env_describe_flight --expect-output "^env flight$"
             --expect-output "^  rotation +vector +9 +\\[-1, 1\\]"
             --expect-output "^action per agent: float32 x 4"
@@ -219,4 +312,57 @@ cs_cli_test(cli_env_describe_preset --expect-output "^agents per env: 10 "
 cs_cli_test(cli_env_describe_bad ${bad} --expect-stderr "^counterswarm: error: .*unknown env 'warp'"
             -- env describe warp)
 cs_cli_test(cli_env_describe_bad_key ${bad} --expect-stderr "^counterswarm: error: .*num_defendrs"
-            -- env describe perimeter --set num_defendrs=3)
+            -- env describe perimeter --set env.num_defendrs=3)
+
+# Every preset in configs/ works with every verb that takes it (tiny budgets). A preset
+# whose name matches no rule below stops the configure step, so none goes untested.
+file(GLOB_RECURSE cs_presets CONFIGURE_DEPENDS RELATIVE ${CMAKE_SOURCE_DIR}/configs
+     ${CMAKE_SOURCE_DIR}/configs/*.toml)
+set(tiny_ppo --set ppo.num_envs=1 --set ppo.rollout_steps=8 --set ppo.minibatch_size=64
+             --steps 8 --quiet)
+foreach(preset ${cs_presets})
+  set(file ${CMAKE_SOURCE_DIR}/configs/${preset})
+  string(REGEX REPLACE "[/.]" "_" id "${preset}")
+  set(out ${runs}/presets/${id})
+  if(preset MATCHES "^perimeter-")
+    # The env table alone (every perimeter verb reads [env]), a 1-episode random baseline
+    # and one tiny PPO update with both trainers.
+    cs_cli_test(cli_preset_${id}_env_describe --expect-output "^env perimeter$"
+                -- env describe perimeter --config ${file})
+    cs_cli_test(cli_preset_${id}_baselines --expect-output "^random +[0-9]"
+                -- perimeter baselines --config ${file} --episodes 1 --baselines random)
+    if(TARGET cs_rl_ppo)
+      cs_cli_test(cli_preset_${id}_perimeter_train --out-dir ${out}-pt
+                  --expect-file metrics.csv:metrics
+                  -- perimeter train --config ${file} ${tiny_ppo} --out ${out}-pt)
+      cs_cli_test(cli_preset_${id}_train --out-dir ${out}-t --expect-file metrics.csv:metrics
+                  -- train --env perimeter --config ${file} ${tiny_ppo} --out ${out}-t)
+    endif()
+  elseif(preset MATCHES "^flight-")
+    cs_cli_test(cli_preset_${id}_env_describe --expect-output "^env flight$"
+                -- env describe flight --config ${file})
+    if(TARGET cs_rl_ppo)
+      cs_cli_test(cli_preset_${id}_train --out-dir ${out} --expect-file metrics.csv:metrics
+                  -- train --config ${file} --set ppo.num_envs=2 --set ppo.rollout_steps=8
+                     --set ppo.minibatch_size=16 --steps 16 --quiet --out ${out})
+    endif()
+  elseif(preset MATCHES "^formation-")
+    cs_cli_test(cli_preset_${id}_formation_run --expect-output "N=10 seed=1: "
+                --out-dir ${out}-run --expect-file replays/formation.json:replay=formation
+                -- formation run --config ${file} --agents 10 --set max_rounds=20 --out ${out}-run)
+    cs_cli_test(cli_preset_${id}_formation_bench --out-dir ${out}-bench
+                --expect-file formation.csv:csv=model,agents
+                -- formation bench --config ${file} --models full --agents 10 --trials 1
+                   --set max_rounds=20 --out ${out}-bench)
+  elseif(preset MATCHES "^fly-")
+    cs_cli_test(cli_preset_${id}_fly --out-dir ${out} --expect-file replays/flight.json:replay=fly
+                -- fly --settings ${file} --set fly.max_time_s=2 --out ${out})
+  elseif(preset MATCHES "^missions/")
+    cs_cli_test(cli_preset_${id}_fly --out-dir ${out} --expect-file replays/flight.json:replay=fly
+                -- fly --mission ${file} --set fly.max_time_s=2 --out ${out})
+  else()
+    message(FATAL_ERROR "configs/${preset}: no verb known to take it; add a rule to "
+                        "tests/apps/CMakeLists.txt (every preset is tested with its verbs)")
+  endif()
+endforeach()
+
