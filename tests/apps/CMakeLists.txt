@@ -366,3 +366,11 @@ foreach(preset ${cs_presets})
   endif()
 endforeach()
 
+# Every `counterswarm ...` example of README.md and docs/*.md, shrunk to a small budget,
+# exits 0 (doc_examples.sh lists its shrink rules and the skipped examples with reasons).
+if(TARGET cs_rl_ppo AND TARGET cs_world AND TARGET cs_env_formation)
+  add_test(NAME doc_examples
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_examples.sh $<TARGET_FILE:counterswarm>
+                   ${CMAKE_SOURCE_DIR} ${runs}/doc-examples)
+  set_tests_properties(doc_examples PROPERTIES TIMEOUT 600 LABELS slow)
+endif()
