@@ -20,8 +20,8 @@ TEST(PerimeterEval, ScenarioMatrixOfTheDefaults) {
   EvalPlan plan;
   plan.episodes = 40;
   const auto s = PerimeterScenarios(Trained(10, 10), plan);
-  // 3 strategies + sizes {5, 20, 50, 100} + 3 unequal + 5 radios.
-  ASSERT_EQ(s.size(), 3u + 4u + 3u + 5u);
+  // 3 strategies + sizes {5, 20, 50} + 3 unequal + 5 radios.
+  ASSERT_EQ(s.size(), 3u + 3u + 3u + 5u);
   EXPECT_EQ(s[0].name, "trained size");
   EXPECT_EQ(s[2].strategy, "swerve");
   EXPECT_EQ(s[3].defenders, 5);
@@ -29,8 +29,8 @@ TEST(PerimeterEval, ScenarioMatrixOfTheDefaults) {
   EXPECT_EQ(s[4].defenders, 20);
   EXPECT_EQ(s[4].episodes, 40);  // <= 20 a side: all episodes
   EXPECT_EQ(s[5].episodes, 10);  // 50 v 50: a quarter (at least 10)
-  EXPECT_EQ(s[7].attackers, 5);
-  EXPECT_EQ(s[9].defenders, 20);
+  EXPECT_EQ(s[6].attackers, 5);
+  EXPECT_EQ(s[8].defenders, 20);
   EXPECT_EQ(s.back().radio, "pister_hack");
   // The trained size is not repeated among the sizes.
   plan.sizes = {10, 7};

@@ -28,7 +28,9 @@ namespace counterswarm::eval {
 struct EvalPlan {
   int episodes = 100;         // per scenario at <= 20 agents a side (fewer for bigger swarms)
   uint64_t seed = 12345;      // episode k of a scenario resets from Rng(seed, k)
-  std::vector<int> sizes = {5, 20, 50, 100};  // other N v N sizes (1000: see docs/ppo.md)
+  // Other N v N sizes. 100 v 100 (about 25 s more) and 1000 v 1000 (about a minute) are
+  // opt-in (--sizes 5,20,50,100,1000) so that the default eval stays well under a minute.
+  std::vector<int> sizes = {5, 20, 50};
   int max_set = 32;           // k-nearest cap on each observed set above this many agents
   std::vector<std::string> radios = {"full", "disk:3", "disk:10", "friis_lower", "pister_hack"};
   bool baselines = true;      // random / greedy / hungarian rows
