@@ -1,6 +1,7 @@
 #include "env_config.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
@@ -25,9 +26,9 @@ EnvTable ReadEnvTable(const ConfigOptions& o, const std::vector<std::string>& ex
                             where, k));
   }
   EnvTable out{toml::table{}, source};
-  if (const toml::node* env = file.get("env")) {
+  if (toml::node* env = file.get("env")) {
     ThrowUnless(env->is_table(), "{}key 'env' must be a table ([env])", config::Where(source, env));
-    out.table = *env->as_table();
+    out.table = std::move(*env->as_table());  // a move keeps the nodes' lines (a copy drops them)
   }
   if (const toml::node* name = out.table.get("name")) {
     const std::string given = name->value_or(std::string());

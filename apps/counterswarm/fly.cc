@@ -10,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
+#include <set>
 #include <memory>
 
 #include <fmt/format.h>
@@ -66,10 +66,10 @@ std::string AirframeSource(const FlyCli& cli, const std::string& settings, size_
 // Loads each vehicle's airframe once, so an unknown name is an error naming where it was
 // given and listing the available airframes (physics::LoadAirframeByName).
 void CheckAirframes(const world::FlyConfig& cfg, const FlyCli& cli, const std::string& settings) {
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   for (size_t i = 0; i < cfg.world.vehicles.size(); ++i) {
     const std::string& name = cfg.world.vehicles[i].airframe;
-    if (!seen.emplace(name, true).second) continue;
+    if (!seen.insert(name).second) continue;
     try {
       physics::LoadAirframeByName(name);
     } catch (const Error& e) {

@@ -163,6 +163,12 @@ if(TARGET cs_baselines)
   cs_cli_test(cli_perimeter_baselines_root_key ${bad}
               --expect-stderr "^counterswarm: error: --set: 'num_defenders' is a key of the perimeter env: it belongs in the \\[env\\] table"
               -- perimeter baselines --episodes 2 --set num_defenders=3)
+  cs_cli_test(cli_perimeter_baselines_old_layout ${bad}
+              --expect-stderr "^counterswarm: error: .*perimeter-old-layout\\.toml:2: 'num_defenders' is a key of the perimeter env: it belongs in the .env. table"
+              -- perimeter baselines --config ${CMAKE_CURRENT_SOURCE_DIR}/data/perimeter-old-layout.toml)
+  cs_cli_test(cli_perimeter_baselines_bad_env_key ${bad}
+              --expect-stderr "^counterswarm: error: .*perimeter-bad-env-key\\.toml:3: unknown key 'env\\.num_defendrs'"
+              -- perimeter baselines --config ${CMAKE_CURRENT_SOURCE_DIR}/data/perimeter-bad-env-key.toml)
   cs_cli_test(cli_perimeter_baselines_env_key --expect-output "^perimeter baselines: 3 v 10, strategy swerve"
               -- perimeter baselines --episodes 2 --baselines greedy --set env.num_defenders=3
                  --set env.attackers.strategy=swerve)
@@ -213,6 +219,10 @@ if(TARGET cs_rl_ppo)
               --files-in ${run} ${train_files}
               -- perimeter train --embedding mean --defenders 2 --attackers 2
                  --steps 4096 --out ${run})
+  cs_cli_test(cli_perimeter_train_force --expect-output "^perimeter train: mean 2v2, [0-9]+ env steps"
+              --out-dir ${runs}/perimeter-train-force --copy-from ${run} ${train_files}
+              -- perimeter train --embedding mean --defenders 2 --attackers 2 --steps 4096
+                 --force --quiet --out ${runs}/perimeter-train-force)
   cs_cli_test(cli_perimeter_train_resume_and_force ${bad} --expect-stderr "--resume .* or --force .*not both"
               --files-in ${run} ${train_files}
               -- perimeter train --resume --force --out ${run})
@@ -266,7 +276,8 @@ if(TARGET cs_rl_ppo)
   cs_cli_test(cli_perimeter_train_bad_steps ${bad} --expect-stderr "^counterswarm: error: .*--steps"
               --out-dir ${runs}/perimeter-train-bad-steps --expect-no-file "*"
               -- perimeter train --steps 99999999999999999999 --out ${runs}/perimeter-train-bad-steps)
-  set_tests_properties(cli_perimeter_train_exists cli_perimeter_train_resume_and_force cli_perimeter_eval cli_perimeter_eval_bad_radio
+  set_tests_properties(cli_perimeter_train_exists cli_perimeter_train_resume_and_force
+                       cli_perimeter_train_force cli_perimeter_eval cli_perimeter_eval_bad_radio
                        cli_perimeter_curves cli_perimeter_curves_one_run cli_perimeter_eval_bad_sizes
                        PROPERTIES FIXTURES_REQUIRED perimeter_run)
 
