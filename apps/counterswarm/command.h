@@ -47,6 +47,9 @@ struct ConfigOptions {
 };
 /// `example` is one of this verb's own keys for the --set help, e.g. "physics.substep_s=0.001".
 void AddConfigOptions(CLI::App& cmd, ConfigOptions* options, const std::string& example);
+/// The config file a train verb starts from: --config, else on --resume the run's own
+/// config.toml (precedence: defaults < this file < --set < flags); "" = defaults only.
+std::string TrainConfigBase(const ConfigOptions& options, const std::string& out, bool resume);
 
 /// A list option, the one list syntax of every verb: a comma list (--sizes 5,20,50), and the
 /// flag may be repeated (--sizes 5 --sizes 20,50 appends); "--sizes 5 20" is refused

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,12 @@ void AddConfigOptions(CLI::App& cmd, ConfigOptions* options, const std::string& 
                      " (repeatable)")
       ->allow_extra_args(false)
       ->default_str("none");
+}
+
+std::string TrainConfigBase(const ConfigOptions& options, const std::string& out, bool resume) {
+  if (!options.config_file.empty()) return options.config_file;
+  const std::filesystem::path own = std::filesystem::path(out) / "config.toml";
+  return resume && std::filesystem::exists(own) ? own.string() : std::string();
 }
 
 // Debian's OpenBLAS 0.3.21 does not know this generation of CPUs and picks older kernels

@@ -53,10 +53,7 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
   ThrowUnless(!(o.resume && o.force), "give --resume (continue the run in --out) or --force "
               "(replace it), not both");
   // Precedence: defaults < --config (or the run's own config.toml on --resume) < --set < flags.
-  std::string base = o.config.config_file;
-  if (base.empty() && o.resume && fs::exists(fs::path(o.out) / "config.toml")) {
-    base = (fs::path(o.out) / "config.toml").string();
-  }
+  const std::string base = TrainConfigBase(o.config, o.out, o.resume);
   TrainConfig c = base.empty() ? config::FromOverrides<TrainConfig>(o.config.overrides)
                                : config::FromFile<TrainConfig>(base, o.config.overrides);
   if (cmd.count("--embedding")) c.model.embedding.kind = o.embedding;

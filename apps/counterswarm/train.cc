@@ -41,10 +41,7 @@ void RunTrain(const TrainOptions& o, CLI::App& cmd) {
   ThrowUnless(!(o.resume && o.force), "give --resume (continue the run in --out) or --force "
               "(replace it), not both");
   // Precedence: defaults < --config (or the run's own config.toml on --resume) < --set < flags.
-  std::string base = o.config.config_file;
-  if (base.empty() && o.resume && fs::exists(fs::path(o.out) / "config.toml")) {
-    base = (fs::path(o.out) / "config.toml").string();
-  }
+  const std::string base = TrainConfigBase(o.config, o.out, o.resume);
   toml::table t = base.empty() ? toml::table{} : config::ParseTomlFile(base);
   for (const auto& s : o.config.overrides) config::ApplyOverride(&t, s);
   if (cmd.count("--env")) config::ApplyOverride(&t, "env.name=\"" + o.env + "\"");

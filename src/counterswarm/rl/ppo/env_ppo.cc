@@ -110,29 +110,12 @@ TrainSummary TrainEnv(const EnvTrainConfig& config, const std::filesystem::path&
                       const std::string& command_line, bool show_progress) {
   rl::CheckRunDirectory(out, resume);
   Ppo ppo(SetupOf(config));
-  rl::TrainerOptions o;
-  o.label = fmt::format("train {} {}", config.env_name, config.model.embedding.kind);
-  o.checkpoint_kind = "ppo";
-  o.total_env_steps = config.run.total_env_steps;
-  o.log_interval_env_steps = config.run.log_interval_env_steps;
-  o.checkpoint_interval_env_steps = config.run.checkpoint_interval_env_steps;
-  o.metrics_window_env_steps = config.run.metrics_window_env_steps;
-  o.episode_stats = ppo.spec().episode_stats;
-  o.show_progress = show_progress;
-  rl::TrainerState resumed;
-  if (resume) resumed = rl::ResumeTrainer(ppo, o, out);
-  io::RunDir dir(out, config.ResolvedToml(), command_line);
-  dir.UpdateMeta({{"env", config.env_name},
-                  {"embedding", config.model.embedding.kind},
-                  {"seed", config.run.seed},
-                  {"torch_threads", config.run.torch_threads},
-                  {"resumed_from_env_steps", ppo.env_steps()}});
-  const TrainSummary summary = rl::RunTrainer(ppo, o, out, resume ? &resumed : nullptr);
-  dir.Finish({{"env_steps", summary.env_steps},
-              {"wall_seconds", summary.wall_seconds},
-              {"final_team_reward", summary.final_team_reward},
-              {"final_win_rate", summary.final_win_rate}});
-  return summary;
+  const auto options = PpoTrainerOptions(
+      config.run, fmt::format("train {} {}", config.env_name, config.model.embedding.kind),
+      ppo.spec().episode_stats, show_progress);
+  return TrainPpoRun(ppo, options, config.run, config.ResolvedToml(),
+                     {{"env", config.env_name}, {"embedding", config.model.embedding.kind}}, out,
+                     resume, command_line);
 }
 
 std::vector<env::EpisodeStats> EvaluateEnvPolicy(Policy& policy, int episodes, uint64_t seed) {

@@ -137,16 +137,8 @@ ep::PerimeterPolicy LearnedPolicy::AsPolicy() {
 namespace {
 
 rl::TrainerOptions TrainerOptionsFor(const TrainConfig& config, bool show_progress) {
-  rl::TrainerOptions o;
-  o.label = fmt::format("perimeter train {}", config.model.embedding.kind);
-  o.checkpoint_kind = "ppo";
-  o.total_env_steps = config.run.total_env_steps;
-  o.log_interval_env_steps = config.run.log_interval_env_steps;
-  o.checkpoint_interval_env_steps = config.run.checkpoint_interval_env_steps;
-  o.metrics_window_env_steps = config.run.metrics_window_env_steps;
-  o.episode_stats = {"interdictions"};
-  o.show_progress = show_progress;
-  return o;
+  return PpoTrainerOptions(config.run, fmt::format("perimeter train {}", config.model.embedding.kind),
+                           {"interdictions"}, show_progress);
 }
 
 }  // namespace
@@ -164,19 +156,8 @@ TrainSummary Train(const TrainConfig& config, const std::filesystem::path& out, 
   rl::CheckRunDirectory(out, resume);
   const rl::TrainerOptions options = TrainerOptionsFor(config, show_progress);
   PerimeterPpo ppo(config);
-  rl::TrainerState resumed;
-  if (resume) resumed = rl::ResumeTrainer(ppo, options, out);
-  io::RunDir dir(out, config::ToTomlString(config), command_line);
-  dir.UpdateMeta({{"embedding", config.model.embedding.kind},
-                  {"seed", config.run.seed},
-                  {"torch_threads", config.run.torch_threads},
-                  {"resumed_from_env_steps", ppo.env_steps()}});
-  const TrainSummary summary = rl::RunTrainer(ppo, options, out, resume ? &resumed : nullptr);
-  dir.Finish({{"env_steps", summary.env_steps},
-              {"wall_seconds", summary.wall_seconds},
-              {"final_team_reward", summary.final_team_reward},
-              {"final_win_rate", summary.final_win_rate}});
-  return summary;
+  return TrainPpoRun(ppo, options, config.run, config::ToTomlString(config),
+                     {{"embedding", config.model.embedding.kind}}, out, resume, command_line);
 }
 
 }  // namespace counterswarm::rl::ppo

@@ -13,6 +13,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/atomic_file.h"
+#include "counterswarm/io/run_dir.h"
 
 namespace counterswarm::rl::ppo {
 
@@ -614,6 +615,42 @@ nn::ActorCritic LoadModel(const std::string& archive, const nn::ModelConfig& mod
   }
   model->eval();
   return model;
+}
+
+// ------------------------------------------------------------------ one training run
+
+rl::TrainerOptions PpoTrainerOptions(const RunConfig& run, std::string label,
+                                     std::vector<std::string> episode_stats, bool show_progress) {
+  rl::TrainerOptions o;
+  o.label = std::move(label);
+  o.checkpoint_kind = "ppo";
+  o.total_env_steps = run.total_env_steps;
+  o.log_interval_env_steps = run.log_interval_env_steps;
+  o.checkpoint_interval_env_steps = run.checkpoint_interval_env_steps;
+  o.metrics_window_env_steps = run.metrics_window_env_steps;
+  o.episode_stats = std::move(episode_stats);
+  o.show_progress = show_progress;
+  return o;
+}
+
+TrainSummary TrainPpoRun(Ppo& ppo, const rl::TrainerOptions& options, const RunConfig& run,
+                         const std::string& config_toml, const nlohmann::json& meta,
+                         const std::filesystem::path& out, bool resume,
+                         const std::string& command_line) {
+  rl::TrainerState resumed;
+  if (resume) resumed = rl::ResumeTrainer(ppo, options, out);
+  io::RunDir dir(out, config_toml, command_line);
+  nlohmann::json m = meta;
+  m["seed"] = run.seed;
+  m["torch_threads"] = run.torch_threads;
+  m["resumed_from_env_steps"] = ppo.env_steps();
+  dir.UpdateMeta(m);
+  const TrainSummary summary = rl::RunTrainer(ppo, options, out, resume ? &resumed : nullptr);
+  dir.Finish({{"env_steps", summary.env_steps},
+              {"wall_seconds", summary.wall_seconds},
+              {"final_team_reward", summary.final_team_reward},
+              {"final_win_rate", summary.final_win_rate}});
+  return summary;
 }
 
 }  // namespace counterswarm::rl::ppo

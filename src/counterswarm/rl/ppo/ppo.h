@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "counterswarm/common/rng.h"
@@ -284,5 +285,18 @@ nn::ActorCritic LoadModel(const std::string& ppo_archive, const nn::ModelConfig&
                           const nn::SetDims& dims, int action_dim, int critic_extra_dim,
                           const nn::ActorCriticImpl::CriticSetsFn& critic_sets,
                           const std::string& what);
+
+/// The trainer loop's options for a PPO run: intervals from `run`, checkpoint kind "ppo".
+rl::TrainerOptions PpoTrainerOptions(const RunConfig& run, std::string label,
+                                     std::vector<std::string> episode_stats, bool show_progress);
+
+/// One PPO training run into run directory `out` (both train verbs): refuses an existing
+/// run unless `resume` (then continues from its latest checkpoint), writes config.toml
+/// (`config_toml`) and meta.json (`meta` plus seed, torch threads, the resumed step count
+/// and, at the end, the summary), then runs the trainer loop.
+TrainSummary TrainPpoRun(Ppo& ppo, const rl::TrainerOptions& options, const RunConfig& run,
+                         const std::string& config_toml, const nlohmann::json& meta,
+                         const std::filesystem::path& out, bool resume,
+                         const std::string& command_line);
 
 }  // namespace counterswarm::rl::ppo
