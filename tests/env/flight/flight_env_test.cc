@@ -406,6 +406,27 @@ TEST(FlightReward, CloserAndSlowerIsBetterAndTheGoalAtRestPaysTheAliveBonus) {
   EXPECT_LT(env.rewards()[0], at_goal - 0.9 * c.tick_s() * c.reward.action * 0.25);
 }
 
+// reward.position_abs adds dt * w_e * |e|: near the goal it outweighs the flat |e|^2 term.
+TEST(FlightReward, LinearPositionTermPullsAllTheWayToTheGoal) {
+  FlightConfig c;
+  c.reward.position_abs = 2.0;
+  FlightEnv env(c);
+  const Eigen::Vector3d goal(0, 0, 1.5);
+  env.ResetTo(AtRest(env, goal + Eigen::Vector3d(0, 0.05, 0)), goal);
+  env.Step(Act(0, 0, 0, 0));
+  const double e = (env.world().state(0).p_WB - goal).norm();
+  EXPECT_NEAR(env.rewards()[0],
+              c.reward.alive - c.tick_s() * (c.reward.position * e * e + 2.0 * e +
+                                             c.reward.velocity *
+                                                 env.world().state(0).v_WB.squaredNorm() +
+                                             c.reward.body_rate *
+                                                 env.world().state(0).w_WB_B.squaredNorm()),
+              1e-5);
+  EXPECT_GT(2.0 * e, c.reward.position * e * e * 10) << "the linear term dominates at 5 cm";
+  c.reward.position_abs = -1;
+  EXPECT_THROW(c.Validate(), Error);
+}
+
 // ------------------------------------------------------------------------------ actions
 
 // Runs `ticks` steps of `a` from rest at p (heading yaw), then returns the state.

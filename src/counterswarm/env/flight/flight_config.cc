@@ -75,6 +75,7 @@ void FlightActionConfig::Validate() const {
 void FlightRewardConfig::Validate() const {
   ThrowUnless(Finite(alive), "reward.alive must be finite, got {}", alive);
   CheckNonNegative(position, "reward.position", "(a weight; the formula fixes the sign)");
+  CheckNonNegative(position_abs, "reward.position_abs", "(a weight; the formula fixes the sign)");
   CheckNonNegative(velocity, "reward.velocity", "(a weight; the formula fixes the sign)");
   CheckNonNegative(body_rate, "reward.body_rate", "(a weight; the formula fixes the sign)");
   CheckNonNegative(action, "reward.action", "(a weight; the formula fixes the sign)");

@@ -57,7 +57,8 @@ struct FlightActionConfig {
 
 /// Per-tick reward (section [reward]); see the card: with e = goal − p, v, ω the body rates
 /// and a the applied (clipped) action,
-///   r = alive − dt · (position |e|² + velocity |v|² + body_rate |ω|² + action |a|²)
+///   r = alive − dt · (position |e|² + velocity |v|² + body_rate |ω|² + action |a|²
+///                     + position_abs |e|)
 /// on every tick without a crash; the crashing tick pays crash − dt · (...) instead of alive.
 struct FlightRewardConfig {
   // Per tick alive bonus: at the goal at rest with a = 0 the reward is exactly this. 0.05
@@ -67,6 +68,9 @@ struct FlightRewardConfig {
   double velocity = 0.1;    // weight of |v|², per (m/s)² per s
   double body_rate = 0.05;  // weight of |ω|², per (rad/s)² per s
   double action = 0.01;     // weight of |a|² (a = 0 is hover at every level), per s
+  // Weight of |e| (not squared), per m per s. |e|² is flat near the goal, so a policy can
+  // settle a few centimetres off it; |e| keeps the same pull down to 0 (0 = off).
+  double position_abs = 0.0;
   // Added once on the tick that crashes (ground, bounds, physics crash, NaN state); <= 0.
   // 20 = 400 ticks of alive bonus: crashing never beats flying on.
   double crash = -20.0;
@@ -78,6 +82,7 @@ struct FlightRewardConfig {
     v("velocity", velocity);
     v("body_rate", body_rate);
     v("action", action);
+    v("position_abs", position_abs);
     v("crash", crash);
   }
   void Validate() const;

@@ -86,9 +86,11 @@ EnvSpec MakeEnvSpec(const FlightConfig& config) {
   spec.max_ticks = config.max_ticks();
   const auto& r = config.reward;
   spec.rewards = fmt::format(
-      "per tick r = {:g} - dt * ({:g} |goal - p|^2 + {:g} |v|^2 + {:g} |w|^2 + {:g} |a|^2), "
-      "dt = {:g} s, a = the applied action; on the crashing tick {:g} replaces the alive bonus",
-      r.alive, r.position, r.velocity, r.body_rate, r.action, config.tick_s(), r.crash);
+      "per tick r = {:g} - dt * ({:g} |goal - p|^2 + {:g} |v|^2 + {:g} |w|^2 + {:g} |a|^2 + "
+      "{:g} |goal - p|), dt = {:g} s, a = the applied action; on the crashing tick {:g} "
+      "replaces the alive bonus",
+      r.alive, r.position, r.velocity, r.body_rate, r.action, r.position_abs, config.tick_s(),
+      r.crash);
   spec.terminations = fmt::format(
       "terminated (loss) on a crash: CG below {:g} m (ground), outside [{:g}, {:g}] x [{:g}, "
       "{:g}] x [{:g}, {:g}] m (bounds), a physics crash / out-of-bounds event, or a NaN/Inf "
@@ -234,7 +236,8 @@ StepOutcome FlightEnv::Step(std::span<const float> actions) {
     const double a2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3];
     r -= config_.tick_s() * (rw.position * (goal_ - x.p_WB).squaredNorm() +
                              rw.velocity * x.v_WB.squaredNorm() +
-                             rw.body_rate * x.w_WB_B.squaredNorm() + rw.action * a2);
+                             rw.body_rate * x.w_WB_B.squaredNorm() + rw.action * a2 +
+                             rw.position_abs * (goal_ - x.p_WB).norm());
   }
   if (!std::isfinite(r)) r = rw.crash;
   reward_ = static_cast<float>(r);
