@@ -290,10 +290,11 @@ nn::ActorCritic LoadModel(const std::string& ppo_archive, const nn::ModelConfig&
 rl::TrainerOptions PpoTrainerOptions(const RunConfig& run, std::string label,
                                      std::vector<std::string> episode_stats, bool show_progress);
 
-/// One PPO training run into run directory `out` (both train verbs): refuses an existing
-/// run unless `resume` (then continues from its latest checkpoint), writes config.toml
-/// (`config_toml`) and meta.json (`meta` plus seed, torch threads, the resumed step count
-/// and, at the end, the summary), then runs the trainer loop.
+/// One PPO training run into run directory `out` (both train verbs; the caller has checked
+/// the directory with rl::CheckRunDirectory before building `ppo`): with `resume`, restores
+/// the latest checkpoint; writes config.toml (`config_toml`) and meta.json (`meta` plus
+/// seed, torch threads, the resumed step count and, at the end, the summary), then runs
+/// the trainer loop.
 TrainSummary TrainPpoRun(Ppo& ppo, const rl::TrainerOptions& options, const RunConfig& run,
                          const std::string& config_toml, const nlohmann::json& meta,
                          const std::filesystem::path& out, bool resume,
