@@ -1,7 +1,5 @@
 // counterswarm: the command-line entry point. Each verb lives in its own file and registers
 // itself (command.h); this file only assembles them, parses and reports errors.
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -43,24 +41,10 @@ std::string TrainConfigBase(const ConfigOptions& options, const std::string& out
   return resume && std::filesystem::exists(own) ? own.string() : std::string();
 }
 
-// Debian's OpenBLAS 0.3.21 does not know this generation of CPUs and picks older kernels
-// (Haswell or Prescott); its AVX-512 "SkylakeX" kernels ran 1.3-1.9x faster in our
-// measurements (docs/performance.md). OpenBLAS reads OPENBLAS_CORETYPE when the library is
-// loaded, before main, so the only way to set it for our own process is to re-exec once.
-// The user's own setting always wins; COUNTERSWARM_NO_REEXEC=1 disables this.
-void MaybeReexecForBlas(char** argv) {
-  if (std::getenv("OPENBLAS_CORETYPE") || std::getenv("COUNTERSWARM_NO_REEXEC")) return;
-  __builtin_cpu_init();
-  if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512bw")) return;
-  setenv("OPENBLAS_CORETYPE", "SkylakeX", 1);
-  execv("/proc/self/exe", argv);  // returns only on failure: then run on as we are
-}
-
 }  // namespace counterswarm::app
 
 int main(int argc, char** argv) {
   using namespace counterswarm;
-  app::MaybeReexecForBlas(argv);
   app::g_command_line = io::JoinCommandLine(argc, argv);
   CLI::App cli{"counterswarm: counter-drone swarm research toolkit (simulation, RL, radio models)"};
   cli.set_version_flag("--version", std::string("counterswarm ") + COUNTERSWARM_VERSION);

@@ -18,6 +18,8 @@ void ModelConfig::Validate() const {
               "model.share_embedding = true needs model.critic_embedding = \"same\" (one trunk "
               "for actor and critic); got '{}'",
               critic_embedding);
+  ThrowUnless(backend == "fused" || backend == "torch",
+              "model.backend must be \"fused\" or \"torch\"; got '{}'", backend);
   ThrowUnless(std::isfinite(init_log_std) && init_log_std > -5 && init_log_std < 2,
               "model.init_log_std must be in (-5, 2), got {}", init_log_std);
 }

@@ -47,6 +47,11 @@ struct ModelConfig {
   // way" behaviour (seen with concat and one attention seed, docs/ppo.md). Off by default:
   // the committed Figure 3.2 runs used the unbounded mean.
   bool bound_mean = false;
+  // Training backend: "fused" (nn/fused/: hand-derived kernels, several times faster on a
+  // CPU, docs/performance.md) or "torch" (libtorch autograd, the reference). Both compute
+  // the same network from the same initial weights and read and write the same
+  // checkpoints, so a run may switch backends on --resume.
+  std::string backend = "fused";
 
   template <class V>
   void Visit(V& v) {
@@ -55,6 +60,7 @@ struct ModelConfig {
     v("critic_embedding", critic_embedding);
     v("init_log_std", init_log_std);
     v("bound_mean", bound_mean);
+    v("backend", backend);
   }
   void Validate() const;
 };

@@ -14,6 +14,7 @@
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/run_dir.h"
+#include "counterswarm/nn/fused/torch_bridge.h"
 
 namespace counterswarm::rl::ppo {
 
@@ -91,6 +92,8 @@ void RunConfig::Validate() const {
               "run.torch_threads must be in [1, 256], got {}", torch_threads);
   ThrowUnless(env_threads >= 1 && env_threads <= 256, "run.env_threads must be in [1, 256], got {}",
               env_threads);
+  ThrowUnless(learner_threads >= 0 && learner_threads <= 256,
+              "run.learner_threads must be in [0, 256] (0 = all cores), got {}", learner_threads);
 }
 
 // ------------------------------------------------------------------ observation layout
@@ -191,6 +194,13 @@ Ppo::Ppo(PpoSetup setup) : setup_(std::move(setup)) {
       model_->parameters(),
       torch::optim::AdamOptions(setup_.ppo.learning_rate).eps(setup_.ppo.adam_eps));
   rng_.Seed(run.seed, 0x5050'0000ull);
+  if (setup_.model.backend == "fused") {
+    const int threads = run.learner_threads > 0 ? run.learner_threads : ThreadPool::DefaultThreads();
+    fused_ = std::make_unique<FusedLearner>(
+        nn::fused::NetSpecOf(setup_.model, layout_.dims, spec.action.dim, extra), threads);
+    // The same initial weights as the torch backend (torch's init under the same seed).
+    nn::fused::CopyFromTorch(*model_, &fused_->net());
+  }
 
   obs_ = ObsTensors::Zeros(rows_, spec);
   final_obs_ = ObsTensors::Zeros(rows_, spec);
@@ -262,7 +272,14 @@ void Ppo::CollectRollout(IterationStats* stats) {
     const auto batch = obs_.Batch(layout_);
     const torch::Tensor extra = CriticInput(batch, num_envs_);
     if (central_) store_extra_[t].copy_(extra);
-    auto [mean, value] = model_->MeanAndValue(batch, extra);
+    torch::Tensor mean, value;
+    if (fused_) {
+      mean = torch::empty({rows_, a_dim});
+      value = torch::empty({rows_});
+      FusedForward(batch, extra, nullptr, rows_, mean.data_ptr<float>(), value.data_ptr<float>());
+    } else {
+      std::tie(mean, value) = model_->MeanAndValue(batch, extra);
+    }
     for (auto& x : noise_) x = static_cast<float>(rng_.Normal());
     auto action = (mean + noise * sigma).contiguous();
     store_action_[t].copy_(action);
@@ -291,7 +308,14 @@ void Ppo::CollectRollout(IterationStats* stats) {
       const auto fb = final_obs_.Batch(layout_).Index(idx);
       const torch::Tensor fextra =
           CriticInput(fb, static_cast<int64_t>(trunc_rows.size()) / agents_);
-      r.index_add_(0, idx, model_->Value(fb, fextra) * p.gamma);
+      torch::Tensor v;
+      if (fused_) {
+        v = torch::empty({idx.size(0)});
+        FusedForward(fb, fextra, nullptr, idx.size(0), nullptr, v.data_ptr<float>());
+      } else {
+        v = model_->Value(fb, fextra);
+      }
+      r.index_add_(0, idx, v * p.gamma);
     }
     const int64_t now = env_steps_ + (t + 1) * num_envs_;
     for (auto& ep_stats : batch_->TakeFinishedEpisodes()) {
@@ -301,7 +325,12 @@ void Ppo::CollectRollout(IterationStats* stats) {
   }
   {
     const auto batch = obs_.Batch(layout_);
-    last_value_.copy_(model_->Value(batch, CriticInput(batch, num_envs_)));
+    const auto extra = CriticInput(batch, num_envs_);
+    if (fused_) {
+      FusedForward(batch, extra, nullptr, rows_, nullptr, last_value_.data_ptr<float>());
+    } else {
+      last_value_.copy_(model_->Value(batch, extra));
+    }
   }
   stats->env_steps = steps * num_envs_;
   stats->agent_steps = steps * rows_;
@@ -345,6 +374,10 @@ void Ppo::Update(IterationStats* stats) {
   }
   stats->learning_rate = lr;
 
+  if (fused_) {
+    UpdateFused(flat, extra_flat, adv, ret, act_flat, logp_flat, value_flat, lr, stats);
+    return;
+  }
   const PpoLossOptions loss_options{p.clip, p.value_clip, p.value_coef, p.entropy_coef};
   const int64_t num_mb = std::max<int64_t>(1, (total + p.minibatch_size / 2) / p.minibatch_size);
   std::vector<int64_t> perm(total);
@@ -386,6 +419,79 @@ void Ppo::Update(IterationStats* stats) {
   stats->entropy = sum_ent / count;
   stats->approx_kl = sum_kl / count;
   stats->clip_fraction = sum_cf / count;
+}
+
+void Ppo::FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra,
+                       const int64_t* idx, int64_t n, float* mu, float* value) {
+  const nn::SetBatch critic = model_->CriticView(batch, extra);
+  const nn::SetBatch actor{batch.self.contiguous(), batch.mates.contiguous(),
+                           batch.mate_mask.contiguous(), batch.foes.contiguous(),
+                           batch.foe_mask.contiguous()};
+  const nn::SetBatch view{critic.self.contiguous(), critic.mates.contiguous(),
+                          critic.mate_mask.contiguous(), critic.foes.contiguous(),
+                          critic.foe_mask.contiguous()};
+  fused_->Forward({nn::fused::SetInputOf(actor), nn::fused::SetInputOf(view)}, idx, n, mu, value);
+}
+
+void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
+                      const torch::Tensor& adv, const torch::Tensor& ret, const torch::Tensor& act,
+                      const torch::Tensor& logp, const torch::Tensor& value, double lr,
+                      IterationStats* stats) {
+  const auto& p = setup_.ppo;
+  const int64_t total = adv.size(0);
+  // The critic's view of the whole rollout, once (it does not depend on the parameters).
+  const nn::SetBatch critic = model_->CriticView(flat, extra_flat);
+  const nn::SetBatch actor{flat.self.contiguous(), flat.mates.contiguous(),
+                           flat.mate_mask.contiguous(), flat.foes.contiguous(),
+                           flat.foe_mask.contiguous()};
+  const nn::SetBatch view{critic.self.contiguous(), critic.mates.contiguous(),
+                          critic.mate_mask.contiguous(), critic.foes.contiguous(),
+                          critic.foe_mask.contiguous()};
+  const auto act_c = act.contiguous(), logp_c = logp.contiguous(), value_c = value.contiguous();
+  FusedLearner::Rollout rollout;
+  rollout.in = {nn::fused::SetInputOf(actor), nn::fused::SetInputOf(view)};
+  rollout.action = act_c.data_ptr<float>();
+  rollout.old_logp = logp_c.data_ptr<float>();
+  rollout.old_value = value_c.data_ptr<float>();
+  rollout.returns = ret.data_ptr<float>();
+  rollout.advantages = adv.data_ptr<float>();
+  FusedLearner::Options options;
+  options.loss = {p.clip, p.value_clip, p.value_coef, p.entropy_coef};
+  options.normalize_advantages = p.normalize_advantages;
+  options.learning_rate = lr;
+  options.adam_eps = p.adam_eps;
+  options.max_grad_norm = p.max_grad_norm;
+
+  const int64_t num_mb = std::max<int64_t>(1, (total + p.minibatch_size / 2) / p.minibatch_size);
+  std::vector<int64_t> perm(total);
+  double sum_pl = 0, sum_vl = 0, sum_ent = 0, sum_kl = 0, sum_cf = 0;
+  int64_t count = 0;
+  for (int epoch = 0; epoch < p.epochs; ++epoch) {
+    // The same shuffles as the torch backend.
+    for (int64_t i = 0; i < total; ++i) perm[i] = i;
+    for (int64_t i = total - 1; i > 0; --i) {
+      const int64_t j = static_cast<int64_t>(rng_.UniformInt(static_cast<uint64_t>(i + 1)));
+      std::swap(perm[i], perm[j]);
+    }
+    for (int64_t m = 0; m < num_mb; ++m) {
+      const int64_t begin = m * total / num_mb, end = (m + 1) * total / num_mb;
+      const auto st = fused_->Step(rollout, perm.data() + begin, end - begin, options);
+      sum_pl += st.policy;
+      sum_vl += st.value;
+      sum_ent += st.entropy;
+      sum_kl += st.approx_kl;
+      sum_cf += st.clip_fraction;
+      ++count;
+    }
+  }
+  stats->policy_loss = sum_pl / count;
+  stats->value_loss = sum_vl / count;
+  stats->entropy = sum_ent / count;
+  stats->approx_kl = sum_kl / count;
+  stats->clip_fraction = sum_cf / count;
+  // The libtorch mirror: parameters (model(), checksums, eval) and Adam's state (checkpoints).
+  nn::fused::CopyToTorch(fused_->net(), model_.get());
+  nn::fused::AdamToTorch(fused_->adam(), fused_->net(), *model_, optimizer_.get());
 }
 
 std::vector<std::pair<int64_t, env::EpisodeStats>> Ppo::TakeFinishedEpisodes() {
@@ -556,6 +662,10 @@ void Ppo::LoadCheckpointBytes(const std::string& bytes) {
   ar.read("optimizer", opt_ar);
   model_->load(model_ar);
   optimizer_->load(opt_ar);
+  if (fused_) {
+    nn::fused::CopyFromTorch(*model_, &fused_->net());
+    nn::fused::AdamFromTorch(*model_, *optimizer_, fused_->net(), &fused_->adam());
+  }
   env_steps_ = info.env_steps;
   agent_steps_ = info.agent_steps;
   iteration_ = info.iteration;

@@ -39,6 +39,7 @@
 #include "counterswarm/env/core/env_spec.h"
 #include "counterswarm/nn/actor_critic.h"
 #include "counterswarm/rl/core/trainer.h"
+#include "counterswarm/rl/ppo/fused_learner.h"
 #include "counterswarm/rl/ppo/ppo_math.h"
 
 namespace counterswarm::rl::ppo {
@@ -105,6 +106,9 @@ struct RunConfig {
   int64_t metrics_window_env_steps = 4000;  // episodes finished in the latest N env steps
   int torch_threads = 1;  // libtorch intra-op threads (1 is fastest on 2 cores: docs/ppo.md)
   int env_threads = 1;    // threads stepping the arenas (1 = inline, no pool)
+  // Threads of the fused backend's forward passes and updates; results are bit-identical
+  // for any count (fused_learner.h). 0 = all cores (COUNTERSWARM_THREADS or the hardware).
+  int learner_threads = 0;
 
   template <class V>
   void Visit(V& v) {
@@ -115,6 +119,7 @@ struct RunConfig {
     v("metrics_window_env_steps", metrics_window_env_steps);
     v("torch_threads", torch_threads);
     v("env_threads", env_threads);
+    v("learner_threads", learner_threads);
   }
   void Validate() const;
 };
@@ -210,7 +215,11 @@ class Ppo : public rl::Algorithm {
 
   const env::EnvSpec& spec() const { return batch_->spec(); }
   const ObsLayout& layout() const { return layout_; }
+  /// The network (with the fused backend, a libtorch mirror of its parameters, updated
+  /// after every iteration).
   nn::ActorCritic model() const { return model_; }
+  /// The fused backend's learner (null with model.backend = "torch").
+  FusedLearner* fused() const { return fused_.get(); }
 
   /// Serialises model + optimizer + config + embedding + counters + the step-size schedule
   /// (torch archive bytes).
@@ -240,6 +249,13 @@ class Ppo : public rl::Algorithm {
   void Update(IterationStats* stats);
   env::BatchBuffers Buffers();
   torch::Tensor CriticInput(const nn::SetBatch& obs, int64_t envs) const;
+  void UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
+                   const torch::Tensor& adv, const torch::Tensor& ret, const torch::Tensor& act,
+                   const torch::Tensor& logp, const torch::Tensor& value, double lr,
+                   IterationStats* stats);
+  // μ and V of `batch` (rows; V only where mu is null) with the fused network.
+  void FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra, const int64_t* idx,
+                    int64_t n, float* mu, float* value);
 
   PpoSetup setup_;
   bool central_ = false;  // a centralized critic input is in use
@@ -249,6 +265,7 @@ class Ppo : public rl::Algorithm {
   std::unique_ptr<env::BatchedEnv> batch_;
   nn::ActorCritic model_{nullptr};
   std::unique_ptr<torch::optim::Adam> optimizer_;
+  std::unique_ptr<FusedLearner> fused_;  // model.backend = "fused"
 
   // Live env buffers (E·A rows) and the final observations of finished episodes.
   ObsTensors obs_, final_obs_;
