@@ -41,7 +41,7 @@ add_compile_definitions(COUNTERSWARM_VERSION="${PROJECT_VERSION}")
 # Layers, bottom to top (docs/design.md §2). A module may link only modules listed before it.
 # Adding a module = one name here (src/counterswarm/<name>/ and tests/<name>/ must exist);
 # a listed folder that is missing, or a module folder not listed, is a configure error.
-set(COUNTERSWARM_MODULES common math io physics control world comms env baselines eval)
+set(COUNTERSWARM_MODULES common fused math io physics control world comms env baselines eval)
 # The modules that link libtorch; built only with COUNTERSWARM_WITH_TORCH.
 set(COUNTERSWARM_TORCH_MODULES nn rl)
 if(COUNTERSWARM_WITH_TORCH)

@@ -4,7 +4,7 @@
 //     defaults, as training runs it: rollout (env step + batched forward of E·D = 160
 //     defenders + sampling + storage, 16 arenas × 512 ticks = 81 920 samples), then the
 //     update (4 epochs × minibatches of 4096). backend torch = libtorch autograd with n
-//     torch threads; fused = nn/fused with n learner threads.
+//     torch threads; fused = fused/ with n learner threads.
 //   Counters: env_steps_per_s (= samples/s / 10), rollout_samples_per_s,
 //     update_samples_per_s and, for fused, update_gflops_per_s (the FLOPs the update
 //     computes, FusedLearner::update_flops, per second of update) and peak_gflops_per_s
@@ -21,7 +21,7 @@
 #include <fmt/format.h>
 
 #include "bench_registry.h"
-#include "counterswarm/nn/fused/kernels.h"
+#include "counterswarm/fused/kernels.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
 namespace counterswarm::bench {
@@ -72,12 +72,12 @@ rl::ppo::TrainConfig BenchConfig(const std::string& embedding, const std::string
 }
 
 double MeasurePeakGflops() {
-  const auto isa = nn::fused::ActiveIsa();
-  if (isa == nn::fused::Isa::kBaseline) return 0;
-  const int lanes = isa == nn::fused::Isa::kAvx512 ? 16 : 8;
+  const auto isa = fused::ActiveIsa();
+  if (isa == fused::Isa::kBaseline) return 0;
+  const int lanes = isa == fused::Isa::kAvx512 ? 16 : 8;
   const int64_t iters = 20'000'000;
   const auto t0 = std::chrono::steady_clock::now();
-  const double sink = isa == nn::fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
+  const double sink = isa == fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   benchmark::DoNotOptimize(sink);
   return 2.0 * lanes * 12 * static_cast<double>(iters) / s / 1e9;
@@ -86,7 +86,7 @@ double MeasurePeakGflops() {
 void AddContext() {
   const char* core = std::getenv("OPENBLAS_CORETYPE");
   benchmark::AddCustomContext("OPENBLAS_CORETYPE", core ? core : "(unset)");
-  benchmark::AddCustomContext("fused_isa", nn::fused::IsaName(nn::fused::ActiveIsa()));
+  benchmark::AddCustomContext("fused_isa", fused::IsaName(fused::ActiveIsa()));
   benchmark::AddCustomContext("peak_gflops_per_s_one_core",
                               fmt::format("{:.1f}", MeasurePeakGflops()));
 }
@@ -97,7 +97,7 @@ void BM_PpoIteration(benchmark::State& state, std::string embedding, std::string
   ppo.Iterate();  // warm-up
   double rollout = 0, update = 0;
   int64_t samples = 0;
-  const double flops0 = ppo.fused() ? ppo.fused()->update_flops() : 0;
+  const double flops0 = ppo.fused_learner() ? ppo.fused_learner()->update_flops() : 0;
   for (auto _ : state) {
     const auto st = ppo.Iterate();
     rollout += st.rollout_seconds;
@@ -109,10 +109,10 @@ void BM_PpoIteration(benchmark::State& state, std::string embedding, std::string
   state.counters["update_samples_per_s"] = samples / update;
   state.counters["env_steps_per_s"] =
       benchmark::Counter(static_cast<double>(samples) / 10.0, benchmark::Counter::kIsRate);
-  if (ppo.fused()) {
-    state.counters["update_gflops_per_s"] = (ppo.fused()->update_flops() - flops0) / update / 1e9;
+  if (ppo.fused_learner()) {
+    state.counters["update_gflops_per_s"] = (ppo.fused_learner()->update_flops() - flops0) / update / 1e9;
     state.counters["update_mflop_per_sample"] =
-        (ppo.fused()->update_flops() - flops0) / static_cast<double>(samples) / 1e6;
+        (ppo.fused_learner()->update_flops() - flops0) / static_cast<double>(samples) / 1e6;
   }
 }
 

@@ -47,7 +47,7 @@ struct ModelConfig {
   // way" behaviour (seen with concat and one attention seed, docs/ppo.md). Off by default:
   // the committed Figure 3.2 runs used the unbounded mean.
   bool bound_mean = false;
-  // Training backend: "fused" (nn/fused/: hand-derived kernels, several times faster on a
+  // Training backend: "fused" (fused/: hand-derived kernels, several times faster on a
   // CPU, docs/performance.md) or "torch" (libtorch autograd, the reference). Both compute
   // the same network from the same initial weights and read and write the same
   // checkpoints, so a run may switch backends on --resume.

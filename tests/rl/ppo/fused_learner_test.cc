@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "counterswarm/nn/fused/torch_bridge.h"
+#include "counterswarm/nn/fused_bridge.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
 namespace counterswarm::rl::ppo {
@@ -54,7 +54,7 @@ FakeRollout MakeRollout(nn::ActorCritic& model, int64_t rows, int extra_dim) {
 
 FusedLearner::Rollout View(const FakeRollout& r, const nn::SetBatch& critic) {
   FusedLearner::Rollout v;
-  v.in = {nn::fused::SetInputOf(r.obs), nn::fused::SetInputOf(critic)};
+  v.in = {nn::SetInputOf(r.obs), nn::SetInputOf(critic)};
   v.action = r.action.data_ptr<float>();
   v.old_logp = r.old_logp.data_ptr<float>();
   v.old_value = r.old_value.data_ptr<float>();
@@ -88,8 +88,8 @@ TEST_P(FusedPpoGradient, MinibatchGradientEqualsAutograd) {
   nn::ActorCritic model(Model(c.kind), kDims, kActions, 6);
   const int64_t rows = 700, n = 600;  // three chunks, the last one partial
   const FakeRollout r = MakeRollout(model, rows, 6);
-  FusedLearner learner(nn::fused::NetSpecOf(Model(c.kind), kDims, kActions, 6), 1);
-  nn::fused::CopyFromTorch(*model, &learner.net());
+  FusedLearner learner(nn::NetSpecOf(Model(c.kind), kDims, kActions, 6), 1);
+  nn::CopyFromTorch(*model, &learner.net());
   const nn::SetBatch critic = model->CriticView(r.obs, r.extra);
 
   std::vector<int64_t> perm(rows);
@@ -134,8 +134,8 @@ TEST(FusedPpo, LossCurveOfTheFirstUpdatesMatchesTheTorchBackend) {
   nn::ActorCritic model(Model("attention"), kDims, kActions, 6);
   const int64_t rows = 2048, mb = 512;
   const FakeRollout r = MakeRollout(model, rows, 6);
-  FusedLearner learner(nn::fused::NetSpecOf(Model("attention"), kDims, kActions, 6), 2);
-  nn::fused::CopyFromTorch(*model, &learner.net());
+  FusedLearner learner(nn::NetSpecOf(Model("attention"), kDims, kActions, 6), 2);
+  nn::CopyFromTorch(*model, &learner.net());
   const nn::SetBatch critic = model->CriticView(r.obs, r.extra);
   torch::optim::Adam adam(model->parameters(), torch::optim::AdamOptions(1e-3).eps(1e-5));
   FusedLearner::Options o;
@@ -187,7 +187,7 @@ TrainConfig Tiny(const std::string& backend, int threads) {
 
 TEST(FusedPpo, TrainingIsBitIdenticalForOneAndTwoThreads) {
   PerimeterPpo one(Tiny("fused", 1)), two(Tiny("fused", 2));
-  ASSERT_EQ(two.fused()->threads(), 2);
+  ASSERT_EQ(two.fused_learner()->threads(), 2);
   for (int i = 0; i < 3; ++i) {
     const auto a = one.Iterate(), b = two.Iterate();
     EXPECT_EQ(a.policy_loss, b.policy_loss) << "iteration " << i;
@@ -199,18 +199,18 @@ TEST(FusedPpo, TrainingIsBitIdenticalForOneAndTwoThreads) {
 }
 
 TEST(FusedPpo, CheckpointsLoadInEitherBackend) {
-  PerimeterPpo fused(Tiny("fused", 1)), torch_run(Tiny("torch", 1));
+  PerimeterPpo fast(Tiny("fused", 1)), torch_run(Tiny("torch", 1));
   // Same initial weights: the fused backend starts from torch's initialisation.
-  EXPECT_EQ(fused.ParameterChecksum(), torch_run.ParameterChecksum());
-  fused.Iterate();
-  torch_run.LoadCheckpointBytes(fused.CheckpointBytes());
-  EXPECT_EQ(torch_run.ParameterChecksum(), fused.ParameterChecksum());
+  EXPECT_EQ(fast.ParameterChecksum(), torch_run.ParameterChecksum());
+  fast.Iterate();
+  torch_run.LoadCheckpointBytes(fast.CheckpointBytes());
+  EXPECT_EQ(torch_run.ParameterChecksum(), fast.ParameterChecksum());
   torch_run.Iterate();  // continues with Adam's moments from the fused run
   PerimeterPpo back(Tiny("fused", 2));
   back.LoadCheckpointBytes(torch_run.CheckpointBytes());
   EXPECT_EQ(back.ParameterChecksum(), torch_run.ParameterChecksum());
   // Adam's step count came through the torch run's optimizer: one iteration of each.
-  EXPECT_EQ(back.fused()->adam().step(), 2 * fused.fused()->adam().step());
+  EXPECT_EQ(back.fused_learner()->adam().step(), 2 * fast.fused_learner()->adam().step());
   back.Iterate();
   EXPECT_TRUE(std::isfinite(back.ParameterChecksum()));
 }

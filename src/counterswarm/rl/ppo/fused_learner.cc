@@ -9,7 +9,7 @@
 
 namespace counterswarm::rl::ppo {
 
-FusedLearner::FusedLearner(const nn::fused::NetSpec& spec, int threads)
+FusedLearner::FusedLearner(const fused::NetSpec& spec, int threads)
     : net_(spec), adam_(net_.num_params()) {
   ThrowUnless(threads >= 1, "FusedLearner: threads must be >= 1, got {}", threads);
   if (threads > 1) pool_ = std::make_unique<ThreadPool>(threads);
@@ -25,7 +25,7 @@ FusedLearner::FusedLearner(const nn::fused::NetSpec& spec, int threads)
   grad_.resize(net_.num_params());
 }
 
-void FusedLearner::Forward(const nn::fused::AcInput& in, const int64_t* idx, int64_t n,
+void FusedLearner::Forward(const fused::AcInput& in, const int64_t* idx, int64_t n,
                            float* mu, float* value) {
   if (!idx) {
     if (static_cast<int64_t>(iota_.size()) < n) {
@@ -130,6 +130,12 @@ void FusedLearner::RunChunk(Worker& w, const Rollout& r, const int64_t* idx, int
 FusedLearner::Stats FusedLearner::Step(const Rollout& r, const int64_t* idx, int64_t n,
                                        const Options& o) {
   ThrowUnless(n >= 1, "FusedLearner::Step: empty minibatch");
+  // The same minibatch, visited in storage order: the gathers then walk the rollout
+  // forwards instead of jumping around it (the loss is a mean over the set, so only the
+  // float rounding of the sums depends on the order).
+  sorted_.assign(idx, idx + n);
+  std::sort(sorted_.begin(), sorted_.end());
+  idx = sorted_.data();
   ThrowUnless(net_.spec().action_dim <= 64, "fused PPO: at most 64 action dimensions");
   const size_t p = net_.num_params();
   const int64_t chunks = (n + kChunk - 1) / kChunk;
@@ -186,7 +192,7 @@ FusedLearner::Stats FusedLearner::Step(const Rollout& r, const int64_t* idx, int
   st.approx_kl /= static_cast<double>(n);
   st.clip_fraction /= static_cast<double>(n);
   last_gradient_ = grad_;
-  nn::fused::ClipGradNorm(grad_.data(), p, o.max_grad_norm);
+  fused::ClipGradNorm(grad_.data(), p, o.max_grad_norm);
   adam_.Step(net_.params(), grad_.data(), o.learning_rate, o.adam_eps);
   net_.RefreshCopies();
   return st;

@@ -1,6 +1,6 @@
 // The fused backend's side of PPO (model.backend = "fused", docs/ppo.md): the network
 // forward of a rollout, and one minibatch step — the clipped PPO loss, its hand-derived
-// gradient through nn::fused::ActorCritic, the global-norm clip and Adam.
+// gradient through fused::ActorCritic, the global-norm clip and Adam.
 //
 // Threads and determinism: a minibatch is cut into fixed chunks of kChunk samples; each
 // chunk's gradient is computed on its own (by whichever thread) and the chunk gradients are
@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "counterswarm/common/thread_pool.h"
-#include "counterswarm/nn/fused/actor_critic.h"
-#include "counterswarm/nn/fused/adam.h"
+#include "counterswarm/fused/actor_critic.h"
+#include "counterswarm/fused/adam.h"
 #include "counterswarm/rl/ppo/ppo_math.h"
 
 namespace counterswarm::rl::ppo {
@@ -23,24 +23,24 @@ class FusedLearner {
  public:
   static constexpr int64_t kChunk = 256;
 
-  /// A network of `spec` (zero parameters: copy them in, nn/fused/torch_bridge.h) and
+  /// A network of `spec` (zero parameters: copy them in, nn/fused_bridge.h) and
   /// `threads` workers (including the caller).
-  FusedLearner(const nn::fused::NetSpec& spec, int threads);
+  FusedLearner(const fused::NetSpec& spec, int threads);
 
-  nn::fused::ActorCritic& net() { return net_; }
-  const nn::fused::ActorCritic& net() const { return net_; }
-  nn::fused::Adam& adam() { return adam_; }
-  const nn::fused::Adam& adam() const { return adam_; }
+  fused::ActorCritic& net() { return net_; }
+  const fused::ActorCritic& net() const { return net_; }
+  fused::Adam& adam() { return adam_; }
+  const fused::Adam& adam() const { return adam_; }
   int threads() const { return static_cast<int>(workers_.size()); }
 
   /// μ (n × A) and V (n) of rows idx[0..n) (rows 0..n−1 when idx is null); either output
   /// may be null.
-  void Forward(const nn::fused::AcInput& in, const int64_t* idx, int64_t n, float* mu,
+  void Forward(const fused::AcInput& in, const int64_t* idx, int64_t n, float* mu,
                float* value);
 
   /// The stored rollout a minibatch indexes (one row per agent sample).
   struct Rollout {
-    nn::fused::AcInput in;
+    fused::AcInput in;
     const float* action = nullptr;      // rows × A
     const float* old_logp = nullptr;    // rows
     const float* old_value = nullptr;   // rows
@@ -67,7 +67,7 @@ class FusedLearner {
 
  private:
   struct Worker {
-    nn::fused::Context ctx;
+    fused::Context ctx;
     std::vector<float> mu, value, dmu, dvalue;
     std::vector<int64_t> rows;
   };
@@ -77,14 +77,14 @@ class FusedLearner {
   void RunChunk(Worker& w, const Rollout& r, const int64_t* idx, int64_t n, int64_t chunk,
                 const Options& o);
 
-  nn::fused::ActorCritic net_;
-  nn::fused::Adam adam_;
+  fused::ActorCritic net_;
+  fused::Adam adam_;
   std::unique_ptr<ThreadPool> pool_;
   std::vector<Worker> workers_;
   std::vector<float> chunk_grads_, grad_, last_gradient_, adv_;
   std::vector<ChunkSums> chunk_sums_;
   double update_flops_ = 0;
-  std::vector<int64_t> iota_;
+  std::vector<int64_t> iota_, sorted_;
 };
 
 }  // namespace counterswarm::rl::ppo

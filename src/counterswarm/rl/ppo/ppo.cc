@@ -14,7 +14,7 @@
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/run_dir.h"
-#include "counterswarm/nn/fused/torch_bridge.h"
+#include "counterswarm/nn/fused_bridge.h"
 
 namespace counterswarm::rl::ppo {
 
@@ -197,9 +197,9 @@ Ppo::Ppo(PpoSetup setup) : setup_(std::move(setup)) {
   if (setup_.model.backend == "fused") {
     const int threads = run.learner_threads > 0 ? run.learner_threads : ThreadPool::DefaultThreads();
     fused_ = std::make_unique<FusedLearner>(
-        nn::fused::NetSpecOf(setup_.model, layout_.dims, spec.action.dim, extra), threads);
+        nn::NetSpecOf(setup_.model, layout_.dims, spec.action.dim, extra), threads);
     // The same initial weights as the torch backend (torch's init under the same seed).
-    nn::fused::CopyFromTorch(*model_, &fused_->net());
+    nn::CopyFromTorch(*model_, &fused_->net());
   }
 
   obs_ = ObsTensors::Zeros(rows_, spec);
@@ -430,7 +430,7 @@ void Ppo::FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra,
   const nn::SetBatch view{critic.self.contiguous(), critic.mates.contiguous(),
                           critic.mate_mask.contiguous(), critic.foes.contiguous(),
                           critic.foe_mask.contiguous()};
-  fused_->Forward({nn::fused::SetInputOf(actor), nn::fused::SetInputOf(view)}, idx, n, mu, value);
+  fused_->Forward({nn::SetInputOf(actor), nn::SetInputOf(view)}, idx, n, mu, value);
 }
 
 void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
@@ -449,7 +449,7 @@ void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
                           critic.foe_mask.contiguous()};
   const auto act_c = act.contiguous(), logp_c = logp.contiguous(), value_c = value.contiguous();
   FusedLearner::Rollout rollout;
-  rollout.in = {nn::fused::SetInputOf(actor), nn::fused::SetInputOf(view)};
+  rollout.in = {nn::SetInputOf(actor), nn::SetInputOf(view)};
   rollout.action = act_c.data_ptr<float>();
   rollout.old_logp = logp_c.data_ptr<float>();
   rollout.old_value = value_c.data_ptr<float>();
@@ -490,8 +490,8 @@ void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
   stats->approx_kl = sum_kl / count;
   stats->clip_fraction = sum_cf / count;
   // The libtorch mirror: parameters (model(), checksums, eval) and Adam's state (checkpoints).
-  nn::fused::CopyToTorch(fused_->net(), model_.get());
-  nn::fused::AdamToTorch(fused_->adam(), fused_->net(), *model_, optimizer_.get());
+  nn::CopyToTorch(fused_->net(), model_.get());
+  nn::AdamToTorch(fused_->adam(), fused_->net(), *model_, optimizer_.get());
 }
 
 std::vector<std::pair<int64_t, env::EpisodeStats>> Ppo::TakeFinishedEpisodes() {
@@ -663,8 +663,8 @@ void Ppo::LoadCheckpointBytes(const std::string& bytes) {
   model_->load(model_ar);
   optimizer_->load(opt_ar);
   if (fused_) {
-    nn::fused::CopyFromTorch(*model_, &fused_->net());
-    nn::fused::AdamFromTorch(*model_, *optimizer_, fused_->net(), &fused_->adam());
+    nn::CopyFromTorch(*model_, &fused_->net());
+    nn::AdamFromTorch(*model_, *optimizer_, fused_->net(), &fused_->adam());
   }
   env_steps_ = info.env_steps;
   agent_steps_ = info.agent_steps;

@@ -219,7 +219,7 @@ class Ppo : public rl::Algorithm {
   /// after every iteration).
   nn::ActorCritic model() const { return model_; }
   /// The fused backend's learner (null with model.backend = "torch").
-  FusedLearner* fused() const { return fused_.get(); }
+  FusedLearner* fused_learner() const { return fused_.get(); }
 
   /// Serialises model + optimizer + config + embedding + counters + the step-size schedule
   /// (torch archive bytes).

@@ -1,4 +1,4 @@
-#include "counterswarm/nn/fused/kernels.h"
+#include "counterswarm/fused/kernels.h"
 
 #include <bit>
 #include <cmath>
@@ -13,7 +13,7 @@
 // always-inlined helpers never crosses an ABI boundary, so -Wpsabi's note does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 namespace {
 
 #define CS_INLINE [[gnu::always_inline]] inline
@@ -613,4 +613,4 @@ void ExpInPlace(float* x, int64_t n) { State().table->exp(x, n); }
 float TanhApprox(float x) { return TanhScalar(x); }
 float ExpApprox(float x) { return ExpScalar(x); }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,6 +1,6 @@
 // The parameters of a fused network: one contiguous float buffer, cut into named slots that
 // carry the names and shapes of the libtorch module they mirror (so checkpoints convert
-// name by name, nn/fused/torch_bridge.h), and the dense layers that read them.
+// name by name, nn/fused_bridge.h), and the dense layers that read them.
 #pragma once
 
 #include <cstddef>
@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "counterswarm/nn/fused/kernels.h"
+#include "counterswarm/fused/kernels.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 /// One tensor of the network.
 struct ParamSlot {
@@ -51,4 +51,4 @@ struct Weights {
   const float* copies = nullptr;
 };
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,6 +1,6 @@
 // The fused twin of nn::ActorCritic (nn/actor_critic.h): actor embedding → μ head
 // [→ tanh], critic embedding [⊕ centralized input] → value head, a learned log σ; same
-// parameter names and shapes, so the two convert into each other (nn/fused/torch_bridge.h).
+// parameter names and shapes, so the two convert into each other (nn/fused_bridge.h).
 //
 // It holds the parameters (one buffer, ParamTable layout) and their untransposed weight
 // copies; a forward/backward pass runs on any chunk of rows with a caller-owned Context
@@ -11,11 +11,11 @@
 #include <memory>
 #include <vector>
 
-#include "counterswarm/nn/fused/arena.h"
-#include "counterswarm/nn/fused/params.h"
-#include "counterswarm/nn/fused/set_embedding.h"
+#include "counterswarm/fused/arena.h"
+#include "counterswarm/fused/params.h"
+#include "counterswarm/fused/set_embedding.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 /// Architecture (nn::ModelConfig + the sizes nn::ActorCritic is built with).
 struct NetSpec {
@@ -83,4 +83,4 @@ class ActorCritic {
   std::vector<float> params_, copies_;
 };
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

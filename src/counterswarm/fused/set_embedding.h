@@ -13,11 +13,11 @@
 #include <memory>
 #include <string>
 
-#include "counterswarm/nn/fused/arena.h"
-#include "counterswarm/nn/fused/mlp.h"
-#include "counterswarm/nn/fused/params.h"
+#include "counterswarm/fused/arena.h"
+#include "counterswarm/fused/mlp.h"
+#include "counterswarm/fused/params.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 /// Observation sizes (nn::SetDims).
 struct Dims {
@@ -82,4 +82,4 @@ std::unique_ptr<SetEmbedding> MakeSetEmbedding(const EmbeddingSpec& spec, const 
                                                const std::string& prefix, ParamTable* table,
                                                size_t* copies);
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

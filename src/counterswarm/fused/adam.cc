@@ -1,8 +1,8 @@
-#include "counterswarm/nn/fused/adam.h"
+#include "counterswarm/fused/adam.h"
 
 #include <cmath>
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 void Adam::Step(float* params, const float* grad, double lr, double eps) {
   ++step_;
@@ -34,4 +34,4 @@ double ClipGradNorm(float* grad, size_t n, double max_norm) {
   return norm;
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,11 +1,11 @@
-#include "counterswarm/nn/fused/actor_critic.h"
+#include "counterswarm/fused/actor_critic.h"
 
 #include <algorithm>
 #include <cstring>
 
 #include "counterswarm/common/check.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 namespace {
 
 Dense MakeDense(ParamTable* table, size_t* copies, const std::string& name, int in, int out,
@@ -141,4 +141,4 @@ void ActorCritic::Backward(Context& ctx, const float* dmu, const float* dvalue,
   critic_->Backward(w, ctx.floats, ctx.critic, dfc, grad);
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 class Adam {
  public:
@@ -32,4 +32,4 @@ class Adam {
 /// Scales grad by max_norm / (‖grad‖₂ + 1e-6) when that is below 1; returns ‖grad‖₂.
 double ClipGradNorm(float* grad, size_t n, double max_norm);
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,10 +1,10 @@
-#include "counterswarm/nn/fused/mlp.h"
+#include "counterswarm/fused/mlp.h"
 
 #include <fmt/format.h>
 
 #include "counterswarm/common/check.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 Mlp::Mlp(ParamTable* table, size_t* copies, const std::string& prefix, int in, int width,
          int layers, int out, Act act, bool act_out) {
@@ -80,4 +80,4 @@ void Mlp::RefreshCopies(const float* params, float* copies) const {
   }
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,4 +1,4 @@
-#include "counterswarm/nn/fused/set_embedding.h"
+#include "counterswarm/fused/set_embedding.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "counterswarm/common/check.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 namespace {
 
 // The present elements (mask > 0.5) of rows idx[0..n) of a set, packed row after row
@@ -25,6 +25,12 @@ const float* Pack(const float* set, const float* mask, int slots, int dim, const
       ++rows;
     }
     const int64_t r = idx[s];
+    // Minibatch rows are scattered over the rollout: fetch a few samples ahead.
+    if (slots > 0 && s + 8 < n) {
+      __builtin_prefetch(mask + idx[s + 8] * slots);
+      __builtin_prefetch(set + idx[s + 8] * slots * dim);
+      __builtin_prefetch(set + idx[s + 8] * slots * dim + 16);
+    }
     for (int j = 0; j < slots; ++j) {
       if (mask[r * slots + j] > 0.5f) {
         // A loop, not memcpy: a few floats per element, where a library call costs more.
@@ -275,7 +281,9 @@ std::unique_ptr<SetEmbedding> MakeSetEmbedding(const EmbeddingSpec& spec, const 
   if (spec.kind == "attention") {
     return std::make_unique<Attention>(spec, dims, prefix, table, copies);
   }
-  throw Error(fmt::format("fused backend: no embedding '{}' (concat, mean, attention)", spec.kind));
+  throw Error(fmt::format("the fused backend has no embedding '{}' (it has concat, mean, "
+                          "attention); set model.backend = \"torch\"",
+                          spec.kind));
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,8 +1,8 @@
-#include "counterswarm/nn/fused/params.h"
+#include "counterswarm/fused/params.h"
 
 #include "counterswarm/common/check.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 size_t ParamTable::Add(std::string name, std::vector<int64_t> shape, bool transposed) {
   ParamSlot s;
@@ -24,4 +24,4 @@ const ParamSlot& ParamTable::Get(const std::string& name) const {
   throw Error(fmt::format("fused network: no parameter named '{}'", name));
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

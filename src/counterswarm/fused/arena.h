@@ -10,7 +10,7 @@
 #include <deque>
 #include <vector>
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 template <class T>
 class Arena {
@@ -51,4 +51,4 @@ class Arena {
   size_t capacity_ = 0, used_ = 0, extra_ = 0;
 };
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -1,4 +1,4 @@
-#include "counterswarm/nn/fused/torch_bridge.h"
+#include "counterswarm/nn/fused_bridge.h"
 
 #include <cstring>
 
@@ -6,7 +6,12 @@
 
 #include "counterswarm/common/check.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::nn {
+
+using fused::Act;
+using fused::EmbeddingSpec;
+using fused::Mlp;
+using fused::ParamSlot;
 namespace {
 
 Act ActOf(const std::string& name) { return name == "relu" ? Act::kRelu : Act::kTanh; }
@@ -60,7 +65,7 @@ std::string StateKey(const torch::Tensor& p) {
 
 }  // namespace
 
-NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
+fused::NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
                   int critic_extra_dim) {
   model.Validate();
   ThrowUnless(model.embedding.hidden_layers < Mlp::kMaxLayers &&
@@ -72,7 +77,7 @@ NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
               "model.backend = \"fused\" supports at most 256 opponent slots, the env has {}; use "
               "model.backend = \"torch\"",
               dims.max_foes);
-  NetSpec s;
+  fused::NetSpec s;
   s.actor = SpecOf(model.embedding, model.embedding.kind);
   const std::string critic =
       model.critic_embedding == "same" ? model.embedding.kind : model.critic_embedding;
@@ -85,14 +90,14 @@ NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
   return s;
 }
 
-SetInput SetInputOf(const SetBatch& b) {
+fused::SetInput SetInputOf(const SetBatch& b) {
   auto ptr = [](const torch::Tensor& t) -> const float* {
     if (!t.defined() || t.numel() == 0) return nullptr;
     ThrowUnless(t.is_contiguous() && t.scalar_type() == torch::kFloat32,
                 "fused backend: observation tensors must be contiguous float32");
     return t.data_ptr<float>();
   };
-  SetInput in;
+  fused::SetInput in;
   in.dims.self_dim = static_cast<int>(b.self.size(1));
   in.dims.max_mates = static_cast<int>(b.mates.size(1));
   in.dims.mate_dim = static_cast<int>(b.mates.size(2));
@@ -106,7 +111,7 @@ SetInput SetInputOf(const SetBatch& b) {
   return in;
 }
 
-void CopyFromTorch(ActorCriticImpl& model, ActorCritic* net) {
+void CopyFromTorch(ActorCriticImpl& model, fused::ActorCritic* net) {
   const auto named = model.named_parameters();
   ThrowUnless(named.size() == net->table().slots().size(),
               "the libtorch network has {} parameter tensors, the fused one {}", named.size(),
@@ -115,15 +120,15 @@ void CopyFromTorch(ActorCriticImpl& model, ActorCritic* net) {
   net->RefreshCopies();
 }
 
-void CopyToTorch(const ActorCritic& net, ActorCriticImpl* model) {
+void CopyToTorch(const fused::ActorCritic& net, ActorCriticImpl* model) {
   torch::NoGradGuard no_grad;
   for (auto& item : model->named_parameters()) {
     item.value().copy_(FromSlot(net.table().Get(item.key()), net.params()));
   }
 }
 
-void AdamFromTorch(ActorCriticImpl& model, torch::optim::Adam& optimizer, const ActorCritic& net,
-                   Adam* adam) {
+void AdamFromTorch(ActorCriticImpl& model, torch::optim::Adam& optimizer,
+                   const fused::ActorCritic& net, fused::Adam* adam) {
   std::fill(adam->exp_avg().begin(), adam->exp_avg().end(), 0.f);
   std::fill(adam->exp_avg_sq().begin(), adam->exp_avg_sq().end(), 0.f);
   adam->set_step(0);
@@ -139,7 +144,7 @@ void AdamFromTorch(ActorCriticImpl& model, torch::optim::Adam& optimizer, const 
   }
 }
 
-void AdamToTorch(const Adam& adam, const ActorCritic& net, ActorCriticImpl& model,
+void AdamToTorch(const fused::Adam& adam, const fused::ActorCritic& net, ActorCriticImpl& model,
                  torch::optim::Adam* optimizer) {
   if (adam.step() == 0) return;
   auto& state = optimizer->state();
@@ -153,4 +158,4 @@ void AdamToTorch(const Adam& adam, const ActorCritic& net, ActorCriticImpl& mode
   }
 }
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::nn

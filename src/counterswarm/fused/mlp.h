@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "counterswarm/nn/fused/arena.h"
-#include "counterswarm/nn/fused/params.h"
+#include "counterswarm/fused/arena.h"
+#include "counterswarm/fused/params.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 class Mlp {
  public:
@@ -50,4 +50,4 @@ class Mlp {
   std::vector<Dense> layers_;
 };
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <string>
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::fused {
 
 enum class Act { kNone, kTanh, kRelu };
 
@@ -47,7 +47,7 @@ void LinearParamGrad(const float* x, int64_t ldx, const float* dz, int64_t ldz, 
 void ActivationBackward(Act act, const float* y, int64_t ldy, float* dy, int64_t lddy,
                         int64_t n, int out);
 
-/// Attention of n samples at once (nn/fused/set_embedding.cc): sample s has queries
+/// Attention of n samples at once (fused/set_embedding.cc): sample s has queries
 /// q rows [segq[s], segq[s+1]) and keys/values k, v rows [segk[s], segk[s+1]) (d floats per
 /// row); its weights α (nq × nk, row-major) start at alpha + alpha_at[s]. Writes
 /// α_ij = softmax_j(q_i·k_j / scale) and e_i = Σ_j α_ij v_j (e has q's rows; 0 when nk = 0).
@@ -75,4 +75,4 @@ void ExpInPlace(float* x, int64_t n);
 float TanhApprox(float x);
 float ExpApprox(float x);
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::fused

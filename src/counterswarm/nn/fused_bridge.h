@@ -6,33 +6,33 @@
 
 #include <torch/torch.h>
 
+#include "counterswarm/fused/actor_critic.h"
+#include "counterswarm/fused/adam.h"
 #include "counterswarm/nn/actor_critic.h"
-#include "counterswarm/nn/fused/actor_critic.h"
-#include "counterswarm/nn/fused/adam.h"
 
-namespace counterswarm::nn::fused {
+namespace counterswarm::nn {
 
 /// The fused spec of nn::ActorCritic(model, dims, action_dim, critic_extra_dim). Throws
 /// Error naming what the fused backend does not support.
-NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
+fused::NetSpec NetSpecOf(const ModelConfig& model, const SetDims& dims, int action_dim,
                   int critic_extra_dim);
 
 /// The fused inputs of a libtorch batch and its critic view (contiguous float tensors;
 /// they must outlive the result).
-SetInput SetInputOf(const SetBatch& batch);
+fused::SetInput SetInputOf(const SetBatch& batch);
 
 /// Copies every parameter of `model` into `net` (and refreshes its copies); throws Error
 /// when a name or shape has no counterpart.
-void CopyFromTorch(ActorCriticImpl& model, ActorCritic* net);
+void CopyFromTorch(ActorCriticImpl& model, fused::ActorCritic* net);
 /// Copies `net`'s parameters into `model` in place (the tensors keep their identity).
-void CopyToTorch(const ActorCritic& net, ActorCriticImpl* model);
+void CopyToTorch(const fused::ActorCritic& net, ActorCriticImpl* model);
 
 /// Adam's moments and step count from `optimizer` (over model->parameters()) into `adam`;
 /// a fresh optimizer (no state yet) gives zeros and step 0.
 void AdamFromTorch(ActorCriticImpl& model, torch::optim::Adam& optimizer,
-                   const ActorCritic& net, Adam* adam);
+                   const fused::ActorCritic& net, fused::Adam* adam);
 /// And back, so that optimizer.save() writes the fused run's state.
-void AdamToTorch(const Adam& adam, const ActorCritic& net, ActorCriticImpl& model,
+void AdamToTorch(const fused::Adam& adam, const fused::ActorCritic& net, ActorCriticImpl& model,
                  torch::optim::Adam* optimizer);
 
-}  // namespace counterswarm::nn::fused
+}  // namespace counterswarm::nn
