@@ -13,6 +13,7 @@
 // OpenBLAS's core type is reported in the context (OPENBLAS_CORETYPE).
 #if defined(COUNTERSWARM_HAVE_TORCH) && __has_include("counterswarm/rl/ppo/perimeter_ppo.h")
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <string>
@@ -39,48 +40,58 @@ rl::ppo::TrainConfig BenchConfig(const std::string& embedding, const std::string
 }
 
 // Single-precision FMA peak of one core with the fused kernels' widest instruction set:
-// 12 independent accumulator chains of 16-float FMAs (enough to cover the FMA latency).
+// independent accumulators held in named registers (an array would be spilled to the
+// stack between iterations and measure store forwarding instead), enough of them to cover
+// the FMA latency on every pipe.
+#define CS_FMA(x) x = x * m + c;
 [[gnu::target("avx512f,avx512vl,fma")]] double PeakAvx512(int64_t iters) {
   using V = float __attribute__((vector_size(64)));
-  V acc[12];
-  for (int i = 0; i < 12; ++i) acc[i] = V{} + 1.0f + i * 1e-3f;
-  const V a = V{} + 0.999999f, b = V{} + 1e-7f;
+  V a0 = V{} + 1, a1 = a0 + 1, a2 = a0 + 2, a3 = a0 + 3, a4 = a0 + 4, a5 = a0 + 5, a6 = a0 + 6,
+    a7 = a0 + 7, a8 = a0 + 8, a9 = a0 + 9, a10 = a0 + 10, a11 = a0 + 11, a12 = a0 + 12,
+    a13 = a0 + 13, a14 = a0 + 14, a15 = a0 + 15;
+  const V m = V{} + 0.999999f, c = V{} + 1e-7f;
   for (int64_t k = 0; k < iters; ++k) {
-    for (auto& x : acc) {
-      x = x * a + b;
-      asm volatile("" : "+v"(x));
-    }
+    CS_FMA(a0) CS_FMA(a1) CS_FMA(a2) CS_FMA(a3) CS_FMA(a4) CS_FMA(a5) CS_FMA(a6) CS_FMA(a7)
+    CS_FMA(a8) CS_FMA(a9) CS_FMA(a10) CS_FMA(a11) CS_FMA(a12) CS_FMA(a13) CS_FMA(a14) CS_FMA(a15)
+    asm volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5), "+v"(a6),
+                 "+v"(a7));
+    asm volatile("" : "+v"(a8), "+v"(a9), "+v"(a10), "+v"(a11), "+v"(a12), "+v"(a13),
+                 "+v"(a14), "+v"(a15));
   }
-  double s = 0;
-  for (const auto& x : acc) s += x[0];
-  return s;
+  const V s = a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7 + a8 + a9 + a10 + a11 + a12 + a13 + a14 + a15;
+  return s[0];
 }
 [[gnu::target("avx2,fma")]] double PeakAvx2(int64_t iters) {
   using V = float __attribute__((vector_size(32)));
-  V acc[12];
-  for (int i = 0; i < 12; ++i) acc[i] = V{} + 1.0f + i * 1e-3f;
-  const V a = V{} + 0.999999f, b = V{} + 1e-7f;
+  V a0 = V{} + 1, a1 = a0 + 1, a2 = a0 + 2, a3 = a0 + 3, a4 = a0 + 4, a5 = a0 + 5, a6 = a0 + 6,
+    a7 = a0 + 7, a8 = a0 + 8, a9 = a0 + 9, a10 = a0 + 10, a11 = a0 + 11;
+  const V m = V{} + 0.999999f, c = V{} + 1e-7f;
   for (int64_t k = 0; k < iters; ++k) {
-    for (auto& x : acc) {
-      x = x * a + b;
-      asm volatile("" : "+x"(x));
-    }
+    CS_FMA(a0) CS_FMA(a1) CS_FMA(a2) CS_FMA(a3) CS_FMA(a4) CS_FMA(a5) CS_FMA(a6) CS_FMA(a7)
+    CS_FMA(a8) CS_FMA(a9) CS_FMA(a10) CS_FMA(a11)
+    asm volatile("" : "+x"(a0), "+x"(a1), "+x"(a2), "+x"(a3), "+x"(a4), "+x"(a5));
+    asm volatile("" : "+x"(a6), "+x"(a7), "+x"(a8), "+x"(a9), "+x"(a10), "+x"(a11));
   }
-  double s = 0;
-  for (const auto& x : acc) s += x[0];
-  return s;
+  const V s = a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7 + a8 + a9 + a10 + a11;
+  return s[0];
 }
+#undef CS_FMA
 
 double MeasurePeakGflops() {
   const auto isa = fused::ActiveIsa();
   if (isa == fused::Isa::kBaseline) return 0;
   const int lanes = isa == fused::Isa::kAvx512 ? 16 : 8;
+  const int chains = isa == fused::Isa::kAvx512 ? 16 : 12;
   const int64_t iters = 20'000'000;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double sink = isa == fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  benchmark::DoNotOptimize(sink);
-  return 2.0 * lanes * 12 * static_cast<double>(iters) / s / 1e9;
+  double best = 0;
+  for (int round = 0; round < 3; ++round) {  // the best of three: the first one warms up
+    const auto t0 = std::chrono::steady_clock::now();
+    const double sink = isa == fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(sink);
+    best = std::max(best, 2.0 * lanes * chains * static_cast<double>(iters) / s / 1e9);
+  }
+  return best;
 }
 
 void AddContext() {
@@ -110,9 +121,9 @@ void BM_PpoIteration(benchmark::State& state, std::string embedding, std::string
   state.counters["env_steps_per_s"] =
       benchmark::Counter(static_cast<double>(samples) / 10.0, benchmark::Counter::kIsRate);
   if (ppo.fused_learner()) {
-    state.counters["update_gflops_per_s"] = (ppo.fused_learner()->update_flops() - flops0) / update / 1e9;
-    state.counters["update_mflop_per_sample"] =
-        (ppo.fused_learner()->update_flops() - flops0) / static_cast<double>(samples) / 1e6;
+    const double flops = ppo.fused_learner()->update_flops() - flops0;
+    state.counters["update_gflops_per_s"] = flops / update / 1e9;
+    state.counters["update_mflop_per_sample"] = flops / static_cast<double>(samples) / 1e6;
   }
 }
 

@@ -116,8 +116,9 @@ TEST_P(FusedNetworkTest, OutputsAndGradientsMatchAutograd) {
   fused::ActorCritic net(NetSpecOf(ConfigOf(c), dims, actions, c.extra));
   CopyFromTorch(impl, &net);
   const SetBatch view = model->CriticView(batch, extra);
-  const SetBatch critic{view.self.contiguous(), view.mates.contiguous(), view.mate_mask.contiguous(),
-                        view.foes.contiguous(), view.foe_mask.contiguous()};
+  const SetBatch critic{view.self.contiguous(), view.mates.contiguous(),
+                        view.mate_mask.contiguous(), view.foes.contiguous(),
+                        view.foe_mask.contiguous()};
   const AcInput in{SetInputOf(batch), SetInputOf(critic)};
   std::vector<int64_t> idx(b);
   for (int64_t i = 0; i < b; ++i) idx[i] = b - 1 - i;  // any row order
@@ -214,7 +215,8 @@ TEST(FusedAdam, ClipMatchesClipGradNorm) {
     std::copy_n(a.grad().data_ptr<float>(), 30, g.begin());
     std::copy_n(b.grad().data_ptr<float>(), 7, g.begin() + 30);
     const double norm = ClipGradNorm(g.data(), g.size(), max_norm);
-    const double want = torch::nn::utils::clip_grad_norm_(std::vector<torch::Tensor>{a, b}, max_norm);
+    const double want =
+        torch::nn::utils::clip_grad_norm_(std::vector<torch::Tensor>{a, b}, max_norm);
     EXPECT_NEAR(norm, want, 1e-5 * want);
     for (int i = 0; i < 30; ++i) EXPECT_NEAR(g[i], a.grad()[i].item<float>(), 1e-6);
     for (int i = 0; i < 7; ++i) EXPECT_NEAR(g[30 + i], b.grad()[i].item<float>(), 1e-6);

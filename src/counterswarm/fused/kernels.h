@@ -2,9 +2,9 @@
 // on row-major sample batches, their gradients, and vectorisable tanh/exp.
 //
 // Every kernel exists three times, compiled for AVX-512, AVX2+FMA and baseline x86-64 from
-// one source (GCC target attributes), and the fastest one the running CPU supports is picked
-// once at start-up. The variants compute the same formula in the same order per output, so
-// they differ only where FMA contraction rounds differently (a few ulp).
+// one source (kernels_impl.inc under `#pragma GCC target`, vectors of each set's width), and
+// the fastest one the running CPU supports is picked once at start-up. The variants compute
+// the same formula per output; they differ in rounding (FMA contraction, summation blocks).
 //
 // Layouts: a batch is n rows of `in` floats, row stride `ld` (≥ in). A dense layer keeps its
 // weights transposed, Wt (in × out, row-major), so that one output row is a sum of weight rows

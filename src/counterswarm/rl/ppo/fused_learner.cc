@@ -73,7 +73,8 @@ void FusedLearner::RunChunk(Worker& w, const Rollout& r, const int64_t* idx, int
   float* g_log_std = g + net_.log_std_offset();
   const double log_sqrt_2pi = 0.5 * std::log(2.0 * std::numbers::pi);
   const float inv_n = 1.0f / static_cast<float>(n);
-  const float lo = static_cast<float>(1.0 - o.loss.clip), hi = static_cast<float>(1.0 + o.loss.clip);
+  const float lo = static_cast<float>(1.0 - o.loss.clip);
+  const float hi = static_cast<float>(1.0 + o.loss.clip);
   const float vclip = static_cast<float>(o.loss.value_clip);
   const float vcoef = static_cast<float>(o.loss.value_coef);
   ChunkSums sums;
