@@ -19,7 +19,9 @@
 //  - Advantages are Monte-Carlo by default (gae_lambda = 1, rollouts longer than an episode).
 //  - Determinism: env e of the batch draws from Rng(seed, e); exploration noise and the
 //    minibatch shuffles from Rng(seed, iteration-derived streams); torch runs with a fixed
-//    thread count. Same seed + same thread count → identical rollouts and updates.
+//    thread count. Same seed + same thread count → identical rollouts and updates; with
+//    the fused backend (model.backend, fused_learner.h) any learner thread count gives the
+//    same result.
 #pragma once
 
 #include <cstdint>
