@@ -10,17 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include "support/random_floats.h"
+
 
 namespace counterswarm::fused {
 namespace {
-
-std::vector<float> Random(size_t n, uint32_t seed, float scale = 1.f) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<float> d(0.f, scale);
-  std::vector<float> v(n);
-  for (auto& x : v) x = d(gen);
-  return v;
-}
 
 std::vector<Isa> SupportedIsas() {
   std::vector<Isa> out = {Isa::kBaseline};
@@ -49,9 +43,9 @@ TEST(FusedKernels, DenseLayerAndGradientsMatchADoubleReferenceInEveryVariant) {
       for (int out : {1, 2, 16, 20, 64, 70}) {
         for (Act act : {Act::kNone, Act::kTanh, Act::kRelu}) {
           const int64_t n = 13, ldx = in + 3;
-          const auto x = Random(n * ldx, 1 + in, 0.7f);
-          const auto wt = Random(in * out, 2 + out, 0.5f);
-          const auto b = Random(out, 3);
+          const auto x = testing::RandomFloats(n * ldx, 1 + in, 0.7f);
+          const auto wt = testing::RandomFloats(in * out, 2 + out, 0.5f);
+          const auto b = testing::RandomFloats(out, 3);
           std::vector<float> y(n * out);
           LinearForward(x.data(), ldx, n, in, wt.data(), b.data(), out, act, y.data(), out);
           for (int64_t i = 0; i < n; ++i) {
@@ -63,7 +57,7 @@ TEST(FusedKernels, DenseLayerAndGradientsMatchADoubleReferenceInEveryVariant) {
             }
           }
           // dx = dz·W (W = Wtᵀ) and dWt += xᵀdz, db += Σ dz.
-          const auto dz = Random(n * out, 4);
+          const auto dz = testing::RandomFloats(n * out, 4);
           std::vector<float> w(out * in);
           for (int k = 0; k < in; ++k)
             for (int j = 0; j < out; ++j) w[j * in + k] = wt[k * out + j];

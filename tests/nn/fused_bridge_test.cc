@@ -13,6 +13,7 @@
 #include "counterswarm/fused/adam.h"
 #include "counterswarm/nn/fused_bridge.h"
 #include "support/error_of.h"
+#include "support/random_floats.h"
 
 namespace counterswarm::nn {
 namespace {
@@ -23,14 +24,6 @@ using fused::Adam;
 using fused::ClipGradNorm;
 using fused::Context;
 using fused::ParamSlot;
-
-std::vector<float> Random(size_t n, uint32_t seed, float scale = 1.f) {
-  std::mt19937 gen(seed);
-  std::normal_distribution<float> d(0.f, scale);
-  std::vector<float> v(n);
-  for (auto& x : v) x = d(gen);
-  return v;
-}
 
 // ---------------------------------------------------------------- networks vs autograd
 
@@ -236,7 +229,7 @@ TEST(FusedBridge, ParametersAndAdamStateRoundTripThroughTorch) {
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << i;
 
   Adam adam(net.num_params());
-  const auto g = Random(net.num_params(), 11);
+  const auto g = ::counterswarm::testing::RandomFloats(net.num_params(), 11);
   adam.Step(net.params(), g.data(), 1e-3, 1e-5);
   adam.Step(net.params(), g.data(), 1e-3, 1e-5);
   torch::optim::Adam opt(b->parameters(), torch::optim::AdamOptions(1e-3));

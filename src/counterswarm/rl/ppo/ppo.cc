@@ -374,11 +374,39 @@ void Ppo::Update(IterationStats* stats) {
   }
   stats->learning_rate = lr;
 
+  // One minibatch step of the active backend on rows idx[0..n) of the flat rollout.
+  FusedRollout fused_rollout;
+  FusedLearner::Options fused_options;
   if (fused_) {
-    UpdateFused(flat, extra_flat, adv, ret, act_flat, logp_flat, value_flat, lr, stats);
-    return;
+    fused_rollout = FusedRolloutOf(flat, extra_flat, adv, ret, act_flat, logp_flat, value_flat);
+    fused_options.loss = {p.clip, p.value_clip, p.value_coef, p.entropy_coef};
+    fused_options.normalize_advantages = p.normalize_advantages;
+    fused_options.learning_rate = lr;
+    fused_options.adam_eps = p.adam_eps;
+    fused_options.max_grad_norm = p.max_grad_norm;
   }
   const PpoLossOptions loss_options{p.clip, p.value_clip, p.value_coef, p.entropy_coef};
+  auto step = [&](int64_t* rows, int64_t n) -> FusedLearner::Stats {
+    if (fused_) return fused_->Step(fused_rollout.view, rows, n, fused_options);
+    auto idx = torch::from_blob(rows, {n}, torch::kInt64).clone();
+    const auto mb = flat.Index(idx);
+    const auto mb_extra = central_ ? extra_flat.index_select(0, idx) : torch::Tensor();
+    auto mb_adv = adv.index_select(0, idx);
+    if (p.normalize_advantages) mb_adv = NormalizeAdvantages(mb_adv);
+    auto [mean, value] = model_->MeanAndValue(mb, mb_extra);
+    const auto new_logp = model_->LogProb(mean, act_flat.index_select(0, idx));
+    const auto loss =
+        PpoLossTerms(new_logp, logp_flat.index_select(0, idx), mb_adv, value,
+                     value_flat.index_select(0, idx), ret.index_select(0, idx),
+                     model_->Entropy(), loss_options);
+    optimizer_->zero_grad();
+    loss.total.backward();
+    torch::nn::utils::clip_grad_norm_(model_->parameters(), p.max_grad_norm);
+    optimizer_->step();
+    return {loss.policy.item<double>(), loss.value.item<double>(), loss.entropy.item<double>(),
+            loss.approx_kl, loss.clip_fraction};
+  };
+
   const int64_t num_mb = std::max<int64_t>(1, (total + p.minibatch_size / 2) / p.minibatch_size);
   std::vector<int64_t> perm(total);
   double sum_pl = 0, sum_vl = 0, sum_ent = 0, sum_kl = 0, sum_cf = 0;
@@ -391,91 +419,7 @@ void Ppo::Update(IterationStats* stats) {
     }
     for (int64_t m = 0; m < num_mb; ++m) {
       const int64_t begin = m * total / num_mb, end = (m + 1) * total / num_mb;
-      auto idx = torch::from_blob(perm.data() + begin, {end - begin}, torch::kInt64).clone();
-      const auto mb = flat.Index(idx);
-      const auto mb_extra = central_ ? extra_flat.index_select(0, idx) : torch::Tensor();
-      auto mb_adv = adv.index_select(0, idx);
-      if (p.normalize_advantages) mb_adv = NormalizeAdvantages(mb_adv);
-      auto [mean, value] = model_->MeanAndValue(mb, mb_extra);
-      const auto new_logp = model_->LogProb(mean, act_flat.index_select(0, idx));
-      const auto loss =
-          PpoLossTerms(new_logp, logp_flat.index_select(0, idx), mb_adv, value,
-                       value_flat.index_select(0, idx), ret.index_select(0, idx),
-                       model_->Entropy(), loss_options);
-      optimizer_->zero_grad();
-      loss.total.backward();
-      torch::nn::utils::clip_grad_norm_(model_->parameters(), p.max_grad_norm);
-      optimizer_->step();
-      sum_pl += loss.policy.item<double>();
-      sum_vl += loss.value.item<double>();
-      sum_ent += loss.entropy.item<double>();
-      sum_kl += loss.approx_kl;
-      sum_cf += loss.clip_fraction;
-      ++count;
-    }
-  }
-  stats->policy_loss = sum_pl / count;
-  stats->value_loss = sum_vl / count;
-  stats->entropy = sum_ent / count;
-  stats->approx_kl = sum_kl / count;
-  stats->clip_fraction = sum_cf / count;
-}
-
-void Ppo::FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra,
-                       const int64_t* idx, int64_t n, float* mu, float* value) {
-  const nn::SetBatch critic = model_->CriticView(batch, extra);
-  const nn::SetBatch actor{batch.self.contiguous(), batch.mates.contiguous(),
-                           batch.mate_mask.contiguous(), batch.foes.contiguous(),
-                           batch.foe_mask.contiguous()};
-  const nn::SetBatch view{critic.self.contiguous(), critic.mates.contiguous(),
-                          critic.mate_mask.contiguous(), critic.foes.contiguous(),
-                          critic.foe_mask.contiguous()};
-  fused_->Forward({nn::SetInputOf(actor), nn::SetInputOf(view)}, idx, n, mu, value);
-}
-
-void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
-                      const torch::Tensor& adv, const torch::Tensor& ret, const torch::Tensor& act,
-                      const torch::Tensor& logp, const torch::Tensor& value, double lr,
-                      IterationStats* stats) {
-  const auto& p = setup_.ppo;
-  const int64_t total = adv.size(0);
-  // The critic's view of the whole rollout, once (it does not depend on the parameters).
-  const nn::SetBatch critic = model_->CriticView(flat, extra_flat);
-  const nn::SetBatch actor{flat.self.contiguous(), flat.mates.contiguous(),
-                           flat.mate_mask.contiguous(), flat.foes.contiguous(),
-                           flat.foe_mask.contiguous()};
-  const nn::SetBatch view{critic.self.contiguous(), critic.mates.contiguous(),
-                          critic.mate_mask.contiguous(), critic.foes.contiguous(),
-                          critic.foe_mask.contiguous()};
-  const auto act_c = act.contiguous(), logp_c = logp.contiguous(), value_c = value.contiguous();
-  FusedLearner::Rollout rollout;
-  rollout.in = {nn::SetInputOf(actor), nn::SetInputOf(view)};
-  rollout.action = act_c.data_ptr<float>();
-  rollout.old_logp = logp_c.data_ptr<float>();
-  rollout.old_value = value_c.data_ptr<float>();
-  rollout.returns = ret.data_ptr<float>();
-  rollout.advantages = adv.data_ptr<float>();
-  FusedLearner::Options options;
-  options.loss = {p.clip, p.value_clip, p.value_coef, p.entropy_coef};
-  options.normalize_advantages = p.normalize_advantages;
-  options.learning_rate = lr;
-  options.adam_eps = p.adam_eps;
-  options.max_grad_norm = p.max_grad_norm;
-
-  const int64_t num_mb = std::max<int64_t>(1, (total + p.minibatch_size / 2) / p.minibatch_size);
-  std::vector<int64_t> perm(total);
-  double sum_pl = 0, sum_vl = 0, sum_ent = 0, sum_kl = 0, sum_cf = 0;
-  int64_t count = 0;
-  for (int epoch = 0; epoch < p.epochs; ++epoch) {
-    // The same shuffles as the torch backend.
-    for (int64_t i = 0; i < total; ++i) perm[i] = i;
-    for (int64_t i = total - 1; i > 0; --i) {
-      const int64_t j = static_cast<int64_t>(rng_.UniformInt(static_cast<uint64_t>(i + 1)));
-      std::swap(perm[i], perm[j]);
-    }
-    for (int64_t m = 0; m < num_mb; ++m) {
-      const int64_t begin = m * total / num_mb, end = (m + 1) * total / num_mb;
-      const auto st = fused_->Step(rollout, perm.data() + begin, end - begin, options);
+      const auto st = step(perm.data() + begin, end - begin);
       sum_pl += st.policy;
       sum_vl += st.value;
       sum_ent += st.entropy;
@@ -489,9 +433,47 @@ void Ppo::UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
   stats->entropy = sum_ent / count;
   stats->approx_kl = sum_kl / count;
   stats->clip_fraction = sum_cf / count;
-  // The libtorch mirror: parameters (model(), checksums, eval) and Adam's state (checkpoints).
-  nn::CopyToTorch(fused_->net(), model_.get());
-  nn::AdamToTorch(fused_->adam(), fused_->net(), *model_, optimizer_.get());
+  if (fused_) {
+    // The libtorch mirror: parameters (model(), checksums, eval) and Adam's state
+    // (checkpoints).
+    nn::CopyToTorch(fused_->net(), model_.get());
+    nn::AdamToTorch(fused_->adam(), fused_->net(), *model_, optimizer_.get());
+  }
+}
+
+namespace {
+
+nn::SetBatch Contiguous(const nn::SetBatch& b) {
+  return {b.self.contiguous(), b.mates.contiguous(), b.mate_mask.contiguous(),
+          b.foes.contiguous(), b.foe_mask.contiguous()};
+}
+
+}  // namespace
+
+void Ppo::FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra,
+                       const int64_t* idx, int64_t n, float* mu, float* value) {
+  const nn::SetBatch actor = Contiguous(batch);
+  const nn::SetBatch view = Contiguous(model_->CriticView(batch, extra));
+  fused_->Forward({nn::SetInputOf(actor), nn::SetInputOf(view)}, idx, n, mu, value);
+}
+
+Ppo::FusedRollout Ppo::FusedRolloutOf(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
+                                      const torch::Tensor& adv, const torch::Tensor& ret,
+                                      const torch::Tensor& act, const torch::Tensor& logp,
+                                      const torch::Tensor& value) const {
+  FusedRollout r;
+  r.actor = Contiguous(flat);
+  // The critic's view of the whole rollout, once (it does not depend on the parameters).
+  r.critic = Contiguous(model_->CriticView(flat, extra_flat));
+  r.tensors = {act.contiguous(), logp.contiguous(), value.contiguous(), ret.contiguous(),
+               adv.contiguous()};
+  r.view.in = {nn::SetInputOf(r.actor), nn::SetInputOf(r.critic)};
+  r.view.action = r.tensors[0].data_ptr<float>();
+  r.view.old_logp = r.tensors[1].data_ptr<float>();
+  r.view.old_value = r.tensors[2].data_ptr<float>();
+  r.view.returns = r.tensors[3].data_ptr<float>();
+  r.view.advantages = r.tensors[4].data_ptr<float>();
+  return r;
 }
 
 std::vector<std::pair<int64_t, env::EpisodeStats>> Ppo::TakeFinishedEpisodes() {

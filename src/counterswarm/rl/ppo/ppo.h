@@ -251,10 +251,17 @@ class Ppo : public rl::Algorithm {
   void Update(IterationStats* stats);
   env::BatchBuffers Buffers();
   torch::Tensor CriticInput(const nn::SetBatch& obs, int64_t envs) const;
-  void UpdateFused(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
-                   const torch::Tensor& adv, const torch::Tensor& ret, const torch::Tensor& act,
-                   const torch::Tensor& logp, const torch::Tensor& value, double lr,
-                   IterationStats* stats);
+  // The flat rollout as the fused learner reads it: the tensors it points into (kept alive
+  // here) and the pointer view.
+  struct FusedRollout {
+    nn::SetBatch actor, critic;
+    std::vector<torch::Tensor> tensors;
+    FusedLearner::Rollout view;
+  };
+  FusedRollout FusedRolloutOf(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
+                              const torch::Tensor& adv, const torch::Tensor& ret,
+                              const torch::Tensor& act, const torch::Tensor& logp,
+                              const torch::Tensor& value) const;
   // μ and V of `batch` (rows; V only where mu is null) with the fused network.
   void FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra, const int64_t* idx,
                     int64_t n, float* mu, float* value);
