@@ -8,3 +8,5 @@ cs_library(NAME fused
 # The kernels are written as a·b + c: let GCC contract them into FMA instructions in the
 # AVX2/AVX-512 variants (ISO C++ mode turns contraction off by default).
 set_source_files_properties(kernels.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast")
+# Adam's loop vectorises only when sqrt need not set errno (its argument is never negative).
+set_source_files_properties(adam.cc PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

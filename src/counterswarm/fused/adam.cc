@@ -4,6 +4,25 @@
 
 namespace counterswarm::fused {
 
+namespace {
+
+// One clone per instruction set, picked by the CPU at load time (GCC target_clones); the
+// file is compiled with -fno-math-errno so that sqrt vectorises. Every operation is an
+// IEEE-rounded sqrt, division, product or sum in torch.optim.Adam's order, uncontracted, so
+// every clone gives the same bits.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void AdamLoop(
+    float* params, const float* grad, float* m, float* v, size_t n, float b1, float b2,
+    float a1, float a2, float sqrt_bc2, float e, float step_size) {
+  for (size_t i = 0; i < n; ++i) {
+    m[i] = m[i] * b1 + a1 * grad[i];
+    v[i] = v[i] * b2 + a2 * grad[i] * grad[i];
+    const float denom = std::sqrt(v[i]) / sqrt_bc2 + e;
+    params[i] += -step_size * (m[i] / denom);
+  }
+}
+
+}  // namespace
+
 void Adam::Step(float* params, const float* grad, double lr, double eps) {
   ++step_;
   const double bc1 = 1.0 - std::pow(beta1_, static_cast<double>(step_));
@@ -12,14 +31,8 @@ void Adam::Step(float* params, const float* grad, double lr, double eps) {
   const float a1 = static_cast<float>(1.0 - beta1_), a2 = static_cast<float>(1.0 - beta2_);
   const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2)), e = static_cast<float>(eps);
   const float step_size = static_cast<float>(lr / bc1);
-  float* m = m_.data();
-  float* v = v_.data();
-  for (size_t i = 0; i < m_.size(); ++i) {
-    m[i] = m[i] * b1 + a1 * grad[i];
-    v[i] = v[i] * b2 + a2 * grad[i] * grad[i];
-    const float denom = std::sqrt(v[i]) / sqrt_bc2 + e;
-    params[i] += -step_size * (m[i] / denom);
-  }
+  AdamLoop(params, grad, m_.data(), v_.data(), m_.size(), b1, b2, a1, a2, sqrt_bc2, e,
+           step_size);
 }
 
 double ClipGradNorm(float* grad, size_t n, double max_norm) {

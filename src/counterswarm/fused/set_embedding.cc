@@ -31,14 +31,14 @@ const float* Pack(const float* set, const float* mask, int slots, int dim, const
       __builtin_prefetch(set + idx[s + 8] * slots * dim);
       __builtin_prefetch(set + idx[s + 8] * slots * dim + 16);
     }
+    // Branch-free: every element is copied to the next free row, which only advances past
+    // present ones (masks are random, so a branch here mispredicts about half the time).
+    // The buffer holds every slot, so the write past the last present element fits.
     for (int j = 0; j < slots; ++j) {
-      if (mask[r * slots + j] > 0.5f) {
-        // A loop, not memcpy: a few floats per element, where a library call costs more.
-        const float* src = set + (r * slots + j) * dim;
-        float* dst = out + int64_t{rows} * dim;
-        for (int c = 0; c < dim; ++c) dst[c] = src[c];
-        ++rows;
-      }
+      const float* src = set + (r * slots + j) * dim;
+      float* dst = out + int64_t{rows} * dim;
+      for (int c = 0; c < dim; ++c) dst[c] = src[c];
+      rows += mask[r * slots + j] > 0.5f ? 1 : 0;
     }
   }
   seg[n] = rows;

@@ -12,6 +12,7 @@
 #include "counterswarm/common/config.h"
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/metrics_csv.h"
+#include "counterswarm/nn/embedding.h"
 #include "support/error_of.h"
 #include "support/temp_dir.h"
 
@@ -148,6 +149,41 @@ TEST(CentralizedInput, MatchesHandComputedTeamFeatures) {
       }
     }
   }
+}
+
+// The loops of CentralizedInput and RegionCentredSets against their tensor formulation
+// (the code they replaced) on random batches with random masks, both frames.
+TEST(CentralizedInput, LoopsEqualTheTensorFormulation) {
+  torch::manual_seed(11);
+  const int64_t envs = 5, d = 4, rows = envs * d;
+  nn::SetBatch b{torch::randn({rows, 2}), torch::randn({rows, 3, 3}),
+                 (torch::rand({rows, 3}) > 0.4).to(torch::kFloat32), torch::randn({rows, 6, 3}),
+                 (torch::rand({rows, 6}) > 0.5).to(torch::kFloat32)};
+  b.foe_mask[0].zero_();  // a defender that sees no attacker
+  for (bool absolute : {false, true}) {
+    auto p = b.foes.narrow(2, 0, 2);
+    if (!absolute) p = p + b.self.narrow(1, 0, 2).unsqueeze(1);
+    const auto dist = p.norm(2, -1);
+    auto nearest = std::get<0>(dist.masked_fill(b.foe_mask <= 0.5, 1e3).min(1));
+    nearest = torch::where(nearest > 999.0, torch::zeros_like(nearest), nearest);
+    const auto mean_dist = nn::MaskedMean(dist.unsqueeze(-1), b.foe_mask).squeeze(-1);
+    auto team = [&](const torch::Tensor& x) { return x.reshape({envs, d, -1}).mean(1); };
+    const auto want = torch::cat({team(b.self), team(b.foe_mask.sum(1, true) / 6.0),
+                                  team(nearest), team(mean_dist)},
+                                 1)
+                          .repeat_interleave(d, 0);
+    const auto got = CentralizedInput(b, envs, d, absolute);
+    ASSERT_EQ(got.sizes(), want.sizes());
+    EXPECT_TRUE(torch::allclose(got, want, 1e-5, 1e-5)) << (absolute ? "absolute" : "relative");
+  }
+  const auto own = b.self.narrow(1, 0, 2).unsqueeze(1);
+  auto foes = b.foes.clone();
+  foes.narrow(2, 0, 2).add_(own);
+  auto mates = b.mates.clone();
+  mates.narrow(2, 0, 2).add_(own);
+  const auto v = RegionCentredSets(b);
+  EXPECT_TRUE(torch::allclose(v.foes, foes * b.foe_mask.unsqueeze(-1)));
+  EXPECT_TRUE(torch::allclose(v.mates, mates * b.mate_mask.unsqueeze(-1)));
 }
 
 // With ppo.centralized_critic the critic reads the global features (its value changes

@@ -45,9 +45,9 @@ void FusedLearner::Forward(const fused::AcInput& in, const int64_t* idx, int64_t
                    value ? value + b : nullptr);
     }
   };
-  // Below a few chunks the threads' wake-up costs more than they save (a rollout tick at
-  // 10 v 10 is 160 rows).
-  if (pool_ && n >= 4 * kChunk) {
+  // A rollout tick at 10 v 10 is 160 rows, about 0.5 ms of work: waking the other thread
+  // (tens of µs) pays from a few dozen rows per thread on.
+  if (pool_ && n >= parts * kMinForwardRowsPerThread) {
     pool_->ParallelFor(parts, [&](int64_t b, int64_t e) {
       for (int64_t t = b; t < e; ++t) run(t);
     });

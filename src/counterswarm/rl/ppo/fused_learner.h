@@ -22,6 +22,8 @@ namespace counterswarm::rl::ppo {
 class FusedLearner {
  public:
   static constexpr int64_t kChunk = 256;
+  /// Forward splits its rows over the threads from this many rows per thread on.
+  static constexpr int64_t kMinForwardRowsPerThread = 32;
 
   /// A network of `spec` (zero parameters: copy them in, nn/fused_bridge.h) and
   /// `threads` workers (including the caller).

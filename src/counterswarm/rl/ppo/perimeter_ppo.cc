@@ -1,6 +1,9 @@
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -26,33 +29,80 @@ nn::SetDims DimsOf(const ep::PerimeterSpec& s) {
 
 int CentralizedDim(const ep::PerimeterSpec& spec) { return spec.self_dim + 3; }
 
+// Both are data transforms of the observation (no gradient flows through them) and run once
+// per rollout tick: plain loops over the contiguous buffers, not a chain of ~20 small
+// libtorch ops, whose dispatch cost more than the rest of the tick's critic work.
 torch::Tensor CentralizedInput(const nn::SetBatch& obs, int64_t num_envs, int64_t defenders,
                                bool absolute_obs) {
-  const int64_t s = obs.self.size(1);
-  auto team_self = obs.self.reshape({num_envs, defenders, s}).mean(1);  // E × S
-  const double slots = std::max<int64_t>(1, obs.foe_mask.size(1));
-  auto live = (obs.foe_mask.sum(1) / slots).reshape({num_envs, defenders}).mean(1, true);
-  // Attackers' distance to the region centre (scaled): own position + relative position.
-  auto p = obs.foes.narrow(2, 0, 2);
-  if (!absolute_obs) p = p + obs.self.narrow(1, 0, 2).unsqueeze(1);
-  auto dist = p.norm(2, -1);                                       // B × O
-  const auto dead = obs.foe_mask <= 0.5;
-  auto nearest = std::get<0>(dist.masked_fill(dead, 1e3).min(1));  // B (1e3 = none live)
-  nearest = torch::where(nearest > 999.0, torch::zeros_like(nearest), nearest);
-  auto mean_dist = nn::MaskedMean(dist.unsqueeze(-1), obs.foe_mask).squeeze(-1);
-  auto team_nearest = nearest.reshape({num_envs, defenders}).mean(1, true);
-  auto team_mean = mean_dist.reshape({num_envs, defenders}).mean(1, true);
-  return torch::cat({team_self, live, team_nearest, team_mean}, 1).repeat_interleave(defenders, 0);
+  const auto self_t = obs.self.contiguous(), foes_t = obs.foes.contiguous(),
+             mask_t = obs.foe_mask.contiguous();
+  const int64_t s = self_t.size(1), slots = mask_t.size(1), fd = foes_t.size(2);
+  ThrowUnless(self_t.size(0) == num_envs * defenders,
+              "CentralizedInput: {} rows, expected {} envs x {} defenders", self_t.size(0),
+              num_envs, defenders);
+  const float* self = self_t.data_ptr<float>();
+  const float* foes = foes_t.data_ptr<float>();
+  const float* mask = mask_t.data_ptr<float>();
+  auto out = torch::empty({num_envs * defenders, s + 3});
+  float* o = out.data_ptr<float>();
+  const int64_t w = s + 3;
+  const double inv_d = 1.0 / static_cast<double>(defenders);
+  const double inv_slots = 1.0 / static_cast<double>(std::max<int64_t>(1, slots));
+  std::vector<double> team(w);
+  for (int64_t e = 0; e < num_envs; ++e) {
+    std::fill(team.begin(), team.end(), 0.0);
+    for (int64_t d = 0; d < defenders; ++d) {
+      const int64_t r = e * defenders + d;
+      const float* me = self + r * s;
+      for (int64_t k = 0; k < s; ++k) team[k] += me[k];
+      // Attackers' distance to the region centre (scaled): own position + relative position.
+      const float ox = absolute_obs ? 0.f : me[0], oy = absolute_obs ? 0.f : me[1];
+      double live = 0, sum_dist = 0;
+      float nearest = 1e3f;  // none live
+      for (int64_t j = 0; j < slots; ++j) {
+        if (mask[r * slots + j] <= 0.5f) continue;
+        const float* f = foes + (r * slots + j) * fd;
+        const float dist = std::hypot(f[0] + ox, f[1] + oy);
+        live += 1;
+        sum_dist += dist;
+        nearest = std::min(nearest, dist);
+      }
+      team[s] += live * inv_slots;
+      team[s + 1] += nearest > 999.f ? 0.0 : nearest;
+      team[s + 2] += sum_dist / std::max(1.0, live);
+    }
+    for (int64_t d = 0; d < defenders; ++d) {
+      float* row = o + (e * defenders + d) * w;
+      for (int64_t k = 0; k < w; ++k) row[k] = static_cast<float>(team[k] * inv_d);
+    }
+  }
+  return out;
 }
 
 nn::SetBatch RegionCentredSets(const nn::SetBatch& obs) {
-  const auto own = obs.self.narrow(1, 0, 2).unsqueeze(1);  // B × 1 × 2: own position
-  auto mates = obs.mates.clone();
-  mates.narrow(2, 0, 2).add_(own);
-  auto foes = obs.foes.clone();
-  foes.narrow(2, 0, 2).add_(own);
-  return {obs.self, mates * obs.mate_mask.unsqueeze(-1), obs.mate_mask,
-          foes * obs.foe_mask.unsqueeze(-1), obs.foe_mask};
+  const auto self_t = obs.self.contiguous();
+  const float* self = self_t.data_ptr<float>();
+  const int64_t s = self_t.size(1);
+  // Entries shifted by the observer's position, padding zeroed.
+  auto centred = [&](const torch::Tensor& set, const torch::Tensor& mask) {
+    const auto in_t = set.contiguous(), mask_t = mask.contiguous();
+    const int64_t rows = in_t.size(0), slots = in_t.size(1), dim = in_t.size(2);
+    auto out = torch::empty_like(in_t);
+    const float* in = in_t.data_ptr<float>();
+    const float* m = mask_t.data_ptr<float>();
+    float* o = out.data_ptr<float>();
+    for (int64_t r = 0; r < rows; ++r) {
+      for (int64_t j = 0; j < slots; ++j) {
+        const float keep = m[r * slots + j];
+        const float* x = in + (r * slots + j) * dim;
+        float* y = o + (r * slots + j) * dim;
+        for (int64_t c = 0; c < dim; ++c) y[c] = (x[c] + (c < 2 ? self[r * s + c] : 0.f)) * keep;
+      }
+    }
+    return out;
+  };
+  return {obs.self, centred(obs.mates, obs.mate_mask), obs.mate_mask,
+          centred(obs.foes, obs.foe_mask), obs.foe_mask};
 }
 
 PpoEnvAdapter PerimeterAdapter(const ep::PerimeterConfig& env) {

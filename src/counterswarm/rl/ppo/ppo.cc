@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -207,7 +208,6 @@ Ppo::Ppo(PpoSetup setup) : setup_(std::move(setup)) {
   reward_ = torch::zeros({rows_});
   terminated_.assign(num_envs_, 0);
   truncated_.assign(num_envs_, 0);
-  noise_.assign(rows_ * spec.action.dim, 0.f);
 
   const int64_t t = setup_.ppo.rollout_steps;
   const auto f = torch::TensorOptions().dtype(torch::kFloat32);
@@ -259,39 +259,68 @@ void Ppo::CollectRollout(IterationStats* stats) {
   const auto& p = setup_.ppo;
   const int64_t steps = p.rollout_steps;
   const int64_t a_dim = spec().action.dim;
-  const auto sigma = model_->log_std().exp().unsqueeze(0);  // 1 × A
   const auto buffers = Buffers();
-  auto noise = torch::from_blob(noise_.data(), {rows_, a_dim}, torch::kFloat32);
+  // The sampling, log-probabilities and stores of a tick are loops over raw buffers: at
+  // 160 rows each libtorch op cost more in dispatch than in arithmetic.
+  const auto log_std_t = model_->log_std().contiguous();
+  const float* log_std = log_std_t.data_ptr<float>();
+  std::vector<float> sigma(a_dim), inv_sigma(a_dim);
+  for (int64_t k = 0; k < a_dim; ++k) {
+    sigma[k] = std::exp(log_std[k]);
+    inv_sigma[k] = std::exp(-log_std[k]);
+  }
+  const float log_sqrt_2pi = static_cast<float>(0.5 * std::log(2.0 * std::numbers::pi));
+  mean_.resize(rows_ * a_dim);
   std::vector<int64_t> trunc_rows;
   trunc_rows.reserve(rows_);
-  std::vector<float> done_row(rows_, 0.f);
 
   for (int64_t t = 0; t < steps; ++t) {
     // Store s_t, act on it.
-    for (size_t f = 0; f < obs_.fields.size(); ++f) store_obs_.fields[f][t].copy_(obs_.fields[f]);
+    for (size_t f = 0; f < obs_.fields.size(); ++f) {
+      const auto src = Span(obs_.fields[f]);
+      std::copy(src.begin(), src.end(), Span(store_obs_.fields[f][t]).begin());
+    }
     const auto batch = obs_.Batch(layout_);
     const torch::Tensor extra = CriticInput(batch, num_envs_);
-    if (central_) store_extra_[t].copy_(extra);
-    torch::Tensor mean, value;
-    if (fused_) {
-      mean = torch::empty({rows_, a_dim});
-      value = torch::empty({rows_});
-      FusedForward(batch, extra, nullptr, rows_, mean.data_ptr<float>(), value.data_ptr<float>());
-    } else {
-      std::tie(mean, value) = model_->MeanAndValue(batch, extra);
+    if (central_) {
+      const auto src = Span(extra);
+      std::copy(src.begin(), src.end(), Span(store_extra_[t]).begin());
     }
-    for (auto& x : noise_) x = static_cast<float>(rng_.Normal());
-    auto action = (mean + noise * sigma).contiguous();
-    store_action_[t].copy_(action);
-    store_logp_[t].copy_(model_->LogProb(mean, action));
-    store_value_[t].copy_(value);
+    float* value = store_value_.data_ptr<float>() + t * rows_;
+    if (fused_) {
+      FusedForward(batch, extra, nullptr, rows_, mean_.data(), value);
+    } else {
+      const auto [mean, v] = model_->MeanAndValue(batch, extra);
+      const auto m = Span(mean.contiguous()), vs = Span(v.contiguous());
+      std::copy(m.begin(), m.end(), mean_.begin());
+      std::copy(vs.begin(), vs.end(), value);
+    }
+    float* action = store_action_.data_ptr<float>() + t * rows_ * a_dim;
+    float* logp = store_logp_.data_ptr<float>() + t * rows_;
+    for (int64_t r = 0; r < rows_; ++r) {
+      // a = μ + σ ε and log N(a | μ, σ²), as nn::ActorCritic::LogProb computes it.
+      float lp = 0.f;
+      for (int64_t k = 0; k < a_dim; ++k) {
+        const int64_t i = r * a_dim + k;
+        const float eps = static_cast<float>(rng_.Normal());
+        action[i] = mean_[i] + eps * sigma[k];
+        const float z = (action[i] - mean_[i]) * inv_sigma[k];
+        lp += -0.5f * z * z - log_std[k] - log_sqrt_2pi;
+      }
+      logp[r] = lp;
+    }
 
-    batch_->Step(Span(action), buffers);
+    batch_->Step({action, static_cast<size_t>(rows_ * a_dim)}, buffers);
 
     // Rewards (scaled), done flags, and the bootstrap of truncated episodes.
     auto r = store_reward_[t];
-    r.copy_(reward_);
-    r.mul_(p.reward_scale);
+    {
+      const float* rew = reward_.data_ptr<float>();
+      float* out = r.data_ptr<float>();
+      const float scale = static_cast<float>(p.reward_scale);
+      for (int64_t i = 0; i < rows_; ++i) out[i] = rew[i] * scale;
+    }
+    float* done_row = store_done_.data_ptr<float>() + t * rows_;
     trunc_rows.clear();
     for (int64_t e = 0; e < num_envs_; ++e) {
       const bool done = terminated_[e] || truncated_[e];
@@ -300,7 +329,6 @@ void Ppo::CollectRollout(IterationStats* stats) {
         for (int64_t d = 0; d < agents_; ++d) trunc_rows.push_back(e * agents_ + d);
       }
     }
-    store_done_[t].copy_(torch::from_blob(done_row.data(), {rows_}, torch::kFloat32));
     if (!trunc_rows.empty()) {
       auto idx = torch::from_blob(trunc_rows.data(), {static_cast<int64_t>(trunc_rows.size())},
                                   torch::kInt64)

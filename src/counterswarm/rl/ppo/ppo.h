@@ -280,7 +280,7 @@ class Ppo : public rl::Algorithm {
   ObsTensors obs_, final_obs_;
   torch::Tensor reward_;  // (E·A)
   std::vector<uint8_t> terminated_, truncated_;
-  std::vector<float> noise_;
+  std::vector<float> mean_;  // the rollout tick's action means (E·A × A)
 
   // Rollout storage (T × E·A × ...).
   ObsTensors store_obs_;
