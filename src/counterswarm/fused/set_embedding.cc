@@ -12,6 +12,8 @@ namespace {
 // The present elements (mask > 0.5) of rows idx[0..n) of a set, packed row after row
 // (with a zero row first per sample when `self_row`, the attention's own query). Returns the
 // packed rows; seg[s] is sample s's first row, seg[n] the total.
+constexpr int64_t kPrefetchAhead = 16;
+
 const float* Pack(const float* set, const float* mask, int slots, int dim, const int64_t* idx,
                   int64_t n, bool self_row, Arena<float>& floats, Arena<int32_t>& ints,
                   int32_t** seg_out) {
@@ -25,20 +27,22 @@ const float* Pack(const float* set, const float* mask, int slots, int dim, const
       ++rows;
     }
     const int64_t r = idx[s];
-    // Minibatch rows are scattered over the rollout: fetch a few samples ahead.
-    if (slots > 0 && s + 8 < n) {
-      __builtin_prefetch(mask + idx[s + 8] * slots);
-      __builtin_prefetch(set + idx[s + 8] * slots * dim);
-      __builtin_prefetch(set + idx[s + 8] * slots * dim + 16);
+    // Minibatch rows are scattered over a rollout larger than the caches: fetch every
+    // cache line of a row (and its mask) well ahead; the loop is bound by memory latency.
+    if (slots > 0 && s + kPrefetchAhead < n) {
+      const int64_t ahead = idx[s + kPrefetchAhead];
+      __builtin_prefetch(mask + ahead * slots);
+      const char* row = reinterpret_cast<const char*>(set + ahead * slots * dim);
+      for (int64_t b = 0; b < int64_t{slots} * dim * 4; b += 64) __builtin_prefetch(row + b);
     }
-    // Branch-free: every element is copied to the next free row, which only advances past
-    // present ones (masks are random, so a branch here mispredicts about half the time).
-    // The buffer holds every slot, so the write past the last present element fits.
     for (int j = 0; j < slots; ++j) {
-      const float* src = set + (r * slots + j) * dim;
-      float* dst = out + int64_t{rows} * dim;
-      for (int c = 0; c < dim; ++c) dst[c] = src[c];
-      rows += mask[r * slots + j] > 0.5f ? 1 : 0;
+      if (mask[r * slots + j] > 0.5f) {
+        // A loop, not memcpy: a few floats per element, where a library call costs more.
+        const float* src = set + (r * slots + j) * dim;
+        float* dst = out + int64_t{rows} * dim;
+        for (int c = 0; c < dim; ++c) dst[c] = src[c];
+        ++rows;
+      }
     }
   }
   seg[n] = rows;

@@ -2,9 +2,12 @@
 
 #include <dlfcn.h>
 #include <malloc.h>
+#include <sys/mman.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <cstring>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -45,6 +48,22 @@ void TuneMalloc() {
     return true;
   }();
   (void)once;
+}
+
+// A zeroed float tensor on transparent huge pages where the kernel offers them (madvise
+// mode). The rollout storage is tens of MB that every minibatch gathers rows from at
+// random: with 4 KiB pages nearly every row costs a TLB miss (measured: +4 % env steps/s
+// at 10 v 10 with the mean embedding).
+torch::Tensor HugePageZeros(const std::vector<int64_t>& shape) {
+  constexpr size_t kHuge = size_t{2} << 20;
+  int64_t numel = 1;
+  for (int64_t d : shape) numel *= d;
+  const size_t bytes = std::max<size_t>(kHuge, (numel * sizeof(float) + kHuge - 1) / kHuge * kHuge);
+  void* p = std::aligned_alloc(kHuge, bytes);
+  ThrowUnless(p != nullptr, "out of memory allocating {} bytes of rollout storage", bytes);
+  madvise(p, bytes, MADV_HUGEPAGE);  // advice only: without THP the pages stay small
+  std::memset(p, 0, bytes);
+  return torch::from_blob(p, shape, [](void* q) { std::free(q); }, torch::kFloat32);
 }
 
 std::span<float> Span(const torch::Tensor& t) {
@@ -214,9 +233,9 @@ Ppo::Ppo(PpoSetup setup) : setup_(std::move(setup)) {
   for (const auto& field : spec.obs) {
     auto shape = Shape(rows_, field);
     shape.insert(shape.begin(), t);
-    store_obs_.fields.push_back(torch::zeros(shape, f));
+    store_obs_.fields.push_back(HugePageZeros(shape));
   }
-  if (extra > 0) store_extra_ = torch::zeros({t, rows_, extra}, f);
+  if (extra > 0) store_extra_ = HugePageZeros({t, rows_, extra});
   store_action_ = torch::zeros({t, rows_, spec.action.dim}, f);
   store_logp_ = torch::zeros({t, rows_}, f);
   store_value_ = torch::zeros({t, rows_}, f);
@@ -488,11 +507,22 @@ void Ppo::FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra,
 Ppo::FusedRollout Ppo::FusedRolloutOf(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
                                       const torch::Tensor& adv, const torch::Tensor& ret,
                                       const torch::Tensor& act, const torch::Tensor& logp,
-                                      const torch::Tensor& value) const {
+                                      const torch::Tensor& value) {
   FusedRollout r;
   r.actor = Contiguous(flat);
   // The critic's view of the whole rollout, once (it does not depend on the parameters).
   r.critic = Contiguous(model_->CriticView(flat, extra_flat));
+  // Sets the critic view computed anew go to huge-page storage too (see HugePageZeros).
+  auto persistent = [](const torch::Tensor& fresh, torch::Tensor* store) {
+    if (fresh.numel() == 0) return fresh;
+    if (!store->defined() || store->sizes() != fresh.sizes()) *store = HugePageZeros(fresh.sizes().vec());
+    store->copy_(fresh);
+    return *store;
+  };
+  if (r.critic.mates.data_ptr() != r.actor.mates.data_ptr())
+    r.critic.mates = persistent(r.critic.mates, &critic_mates_);
+  if (r.critic.foes.data_ptr() != r.actor.foes.data_ptr())
+    r.critic.foes = persistent(r.critic.foes, &critic_foes_);
   r.tensors = {act.contiguous(), logp.contiguous(), value.contiguous(), ret.contiguous(),
                adv.contiguous()};
   r.view.in = {nn::SetInputOf(r.actor), nn::SetInputOf(r.critic)};

@@ -261,7 +261,7 @@ class Ppo : public rl::Algorithm {
   FusedRollout FusedRolloutOf(const nn::SetBatch& flat, const torch::Tensor& extra_flat,
                               const torch::Tensor& adv, const torch::Tensor& ret,
                               const torch::Tensor& act, const torch::Tensor& logp,
-                              const torch::Tensor& value) const;
+                              const torch::Tensor& value);
   // μ and V of `batch` (rows; V only where mu is null) with the fused network.
   void FusedForward(const nn::SetBatch& batch, const torch::Tensor& extra, const int64_t* idx,
                     int64_t n, float* mu, float* value);
@@ -286,6 +286,7 @@ class Ppo : public rl::Algorithm {
   ObsTensors store_obs_;
   torch::Tensor store_extra_, store_action_, store_logp_, store_value_, store_reward_,
       store_done_, last_value_;
+  torch::Tensor critic_mates_, critic_foes_;  // the fused update's critic-view sets
 
   int64_t env_steps_ = 0, agent_steps_ = 0, iteration_ = 0, episodes_ = 0;
   // Step-size schedule: linear in env steps from (lr_anchor_steps_, lr_anchor_progress_) to
