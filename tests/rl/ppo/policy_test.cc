@@ -49,33 +49,81 @@ std::vector<float> ModelMean(nn::ActorCritic& model, const env::EnvSpec& spec,
   return {mu.data_ptr<float>(), mu.data_ptr<float>() + mu.numel()};
 }
 
-void FillRandom(const std::vector<std::span<float>>& obs, uint64_t seed) {
+// Random observations; masks are 0 or 1 as envs write them (a fractional mask would weigh
+// elements in libtorch's masked mean, while the fused sets treat > 0.5 as present).
+void FillRandom(const std::vector<std::span<float>>& obs, uint64_t seed,
+                const env::EnvSpec* spec = nullptr) {
   Rng rng(seed);
-  for (const auto& f : obs) {
-    for (float& x : f) x = static_cast<float>(rng.Uniform(-1, 1));
+  for (size_t f = 0; f < obs.size(); ++f) {
+    const bool mask = spec && spec->obs[f].kind == env::FieldKind::kMask;
+    for (float& x : obs[f]) {
+      x = static_cast<float>(rng.Uniform(-1, 1));
+      if (mask) x = x > -0.3f ? 1.f : 0.f;
+    }
   }
 }
 
-TEST(Policy, ActsExactlyAsTheActorCriticMeanForEveryEmbedding) {
-  for (const std::string kind : {"concat", "mean", "attention"}) {
-    PerimeterPpo ppo(TinyPerimeter(kind));
-    nn::ActorCritic model = ppo.model();
-    Policy policy(model);
-    EXPECT_EQ(policy.embedding_kind(), kind);
-    EXPECT_EQ(policy.action_dim(), 2);
-    const env::EnvSpec spec = env::perimeter::MakeEnvSpec(ppo.config().env);
-    const int64_t rows = 6;
-    const auto& obs = policy.Observations(spec, rows);
-    ASSERT_EQ(obs.size(), spec.obs.size());
-    FillRandom(obs, 3);
-    std::vector<float> a(rows * 2);
-    policy.Act(a);
-    EXPECT_EQ(a, ModelMean(model, spec, obs, rows)) << kind;
-    // σ is the trained exp(log σ).
-    const auto sigma = model->log_std().exp();
-    ASSERT_EQ(policy.action_std().size(), 2u);
-    EXPECT_FLOAT_EQ(policy.action_std()[1], sigma[1].item<float>());
+// Equal within float rounding (the fused kernels sum in another order than libtorch).
+void ExpectClose(const std::vector<float>& got, const std::vector<float>& want,
+                 const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_NEAR(got[i], want[i], 1e-5f + 1e-5f * std::fabs(want[i])) << what << " value " << i;
   }
+}
+
+// Both backends act as the libtorch model's mean: bit for bit with model.backend = "torch",
+// within float rounding with "fused" (and not bit for bit, so the fused path really ran).
+TEST(Policy, ActsAsTheActorCriticMeanForEveryEmbeddingAndBackend) {
+  for (const std::string backend : {"torch", "fused"}) {
+    for (const std::string kind : {"concat", "mean", "attention"}) {
+      auto c = TinyPerimeter(kind);
+      c.model.backend = backend;
+      c.model.embedding.hidden = 64;  // sums long enough to round differently
+      PerimeterPpo ppo(c);
+      nn::ActorCritic model = ppo.model();
+      Policy policy(model);
+      EXPECT_EQ(policy.backend(), backend);
+      EXPECT_EQ(policy.embedding_kind(), kind);
+      EXPECT_EQ(policy.action_dim(), 2);
+      const env::EnvSpec spec = env::perimeter::MakeEnvSpec(ppo.config().env);
+      const int64_t rows = 300;  // more than one fused chunk
+      const auto& obs = policy.Observations(spec, rows);
+      ASSERT_EQ(obs.size(), spec.obs.size());
+      FillRandom(obs, 3, &spec);
+      std::vector<float> a(rows * 2);
+      policy.Act(a);
+      const auto want = ModelMean(model, spec, obs, rows);
+      if (backend == "torch") {
+        EXPECT_EQ(a, want) << kind;
+      } else {
+        ExpectClose(a, want, kind);
+        EXPECT_NE(a, want) << kind << ": bit for bit libtorch's, did the fused path run?";
+      }
+      // σ is the trained exp(log σ).
+      const auto sigma = model->log_std().exp();
+      ASSERT_EQ(policy.action_std().size(), 2u);
+      EXPECT_FLOAT_EQ(policy.action_std()[1], sigma[1].item<float>());
+    }
+  }
+}
+
+// The fused path refuses what the libtorch embeddings refuse: concat on another swarm size,
+// entries of another width.
+TEST(Policy, FusedBackendRefusesMismatchedObservations) {
+  PerimeterPpo concat(TinyPerimeter("concat"));
+  Policy p(concat.model());
+  ASSERT_EQ(p.backend(), "fused");
+  auto bigger = concat.config().env;
+  bigger.num_attackers = 5;
+  p.Observations(env::perimeter::MakeEnvSpec(bigger), 3);
+  std::vector<float> a(6);
+  EXPECT_NE(testing::ErrorOf([&] { p.Act(a); }).find("not quantity invariant"),
+            std::string::npos);
+  PerimeterPpo mean(TinyPerimeter("mean"));
+  Policy m(mean.model());
+  m.Observations(env::perimeter::MakeEnvSpec(bigger), 3);  // other set sizes are fine
+  EXPECT_NO_THROW(m.Act(a));
 }
 
 TEST(Policy, SamplingIsSeededAndScaledBySigma) {
@@ -142,10 +190,10 @@ TEST(Policy, LoadsPerimeterTrainAndTrainEnvCheckpoints) {
   EXPECT_EQ(p.trained_spec().agents_per_env, 3);
   auto [model, config] = LoadPolicyCheckpoint(ckpt);
   const auto& obs = p.Observations(p.trained_spec(), 3);
-  FillRandom(obs, 7);
+  FillRandom(obs, 7, &p.trained_spec());
   std::vector<float> a(6);
   p.Act(a);
-  EXPECT_EQ(a, ModelMean(model, p.trained_spec(), obs, 3));
+  ExpectClose(a, ModelMean(model, p.trained_spec(), obs, 3), "loaded");
   // Its env table rebuilds the trained env.
   EXPECT_EQ(env::FindEnv("perimeter").make(p.env_config(), "t")->spec().Card(),
             p.trained_spec().Card());

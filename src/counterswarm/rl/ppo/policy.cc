@@ -8,6 +8,7 @@
 #include "counterswarm/env/perimeter/perimeter_env.h"
 #include "counterswarm/env/registry/env_registry.h"
 #include "counterswarm/io/checkpoint.h"
+#include "counterswarm/nn/fused_bridge.h"
 #include "counterswarm/rl/ppo/env_ppo.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
@@ -18,8 +19,16 @@ Policy::Policy(const nn::ActorCritic& model)
       mu_head_(model->mu_head()),
       bound_mean_(model->config().bound_mean),
       kind_(model->embedding_kind()),
-      action_dim_(model->action_dim()) {
+      action_dim_(model->action_dim()),
+      backend_(model->config().backend) {
   torch::NoGradGuard no_grad;
+  if (backend_ == "fused") {
+    auto net = std::make_shared<fused::ActorCritic>(nn::NetSpecOf(
+        model->config(), model->dims(), model->action_dim(), model->critic_extra_dim()));
+    nn::ActorCritic source = model;  // CopyFromTorch reads through a non-const handle
+    nn::CopyFromTorch(*source, net.get());
+    fused_ = std::move(net);
+  }
   const auto sigma = model->log_std().exp().contiguous();
   std_.assign(sigma.data_ptr<float>(), sigma.data_ptr<float>() + sigma.numel());
 }
@@ -69,13 +78,47 @@ const std::vector<std::span<float>>& Policy::Observations(const env::EnvSpec& sp
 
 void Policy::Act(std::span<float> actions) {
   ThrowUnless(!buf_.spans.empty(), "Policy::Act: no observations (call Observations first)");
+  const int64_t rows = buf_.obs.fields[0].size(0);
+  ThrowUnless(static_cast<int64_t>(actions.size()) == rows * action_dim_,
+              "Policy::Act: {} action values expected, the buffer has {}", rows * action_dim_,
+              actions.size());
+  const nn::SetBatch batch = buf_.obs.Batch(buf_.layout);
+  if (fused_) {
+    // The checks the libtorch embeddings make (nn/embedding.cc), with their messages.
+    const fused::Dims& d = fused_->spec().dims;
+    const int64_t mates = batch.mates.size(1), foes = batch.foes.size(1);
+    ThrowUnless(fused_->spec().actor.kind != "concat" ||
+                    (mates == d.max_mates && foes == d.max_foes),
+                "the concat embedding was trained for {} teammates and {} attackers per defender "
+                "({} defenders vs {} attackers) and cannot run with {} teammates and {} attackers; "
+                "concatenation is not quantity invariant: use the mean or attention embedding "
+                "to change the swarm size",
+                d.max_mates, d.max_foes, d.max_mates + 1, d.max_foes, mates, foes);
+    ThrowUnless(batch.self.size(1) == d.self_dim && (mates == 0 || batch.mates.size(2) == d.mate_dim) &&
+                    (foes == 0 || batch.foes.size(2) == d.foe_dim),
+                "{} embedding: expected self_dim {}, mate_dim {}, foe_dim {}; got {}, {}, {}",
+                fused_->spec().actor.kind, d.self_dim, d.mate_dim, d.foe_dim, batch.self.size(1),
+                batch.mates.size(2), batch.foes.size(2));
+    const nn::SetBatch b{batch.self.contiguous(), batch.mates.contiguous(),
+                         batch.mate_mask.contiguous(), batch.foes.contiguous(),
+                         batch.foe_mask.contiguous()};
+    const fused::AcInput in{nn::SetInputOf(b), {}};
+    if (static_cast<int64_t>(buf_.iota.size()) < rows) {
+      buf_.iota.resize(rows);
+      for (int64_t i = 0; i < rows; ++i) buf_.iota[i] = i;
+    }
+    // Chunks bound the scratch (a 1000-agent swarm is one call).
+    constexpr int64_t kChunk = 256;
+    for (int64_t b0 = 0; b0 < rows; b0 += kChunk) {
+      fused_->Forward(buf_.ctx, in, buf_.iota.data() + b0, std::min(kChunk, rows - b0),
+                      actions.data() + b0 * action_dim_, nullptr);
+    }
+    return;
+  }
   torch::NoGradGuard no_grad;
-  auto mu = mu_head_->forward(embedding_->forward(buf_.obs.Batch(buf_.layout)));
+  auto mu = mu_head_->forward(embedding_->forward(batch));
   if (bound_mean_) mu = torch::tanh(mu);
   mu = mu.contiguous();
-  ThrowUnless(static_cast<size_t>(mu.numel()) == actions.size(),
-              "Policy::Act: {} action values expected, the buffer has {}", mu.numel(),
-              actions.size());
   std::memcpy(actions.data(), mu.data_ptr<float>(), sizeof(float) * actions.size());
 }
 

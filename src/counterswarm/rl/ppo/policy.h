@@ -9,10 +9,16 @@
 // Sample() μ + σ·ε, ε ~ N(0, 1) drawn row-major from the caller's Rng. The spec may differ
 // from the trained one in set sizes (another swarm size): set embeddings take any, concat
 // throws a clear Error.
+//
+// Backend: the model's `model.backend`. With "fused" (the default) Act runs the fused
+// network (fused/, a copy of the parameters taken at construction; several times faster
+// than libtorch at these sizes, equal to it within float rounding); with "torch" the
+// libtorch modules, which share the model's parameters.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -22,6 +28,7 @@
 
 #include "counterswarm/common/rng.h"
 #include "counterswarm/env/core/env_spec.h"
+#include "counterswarm/fused/actor_critic.h"
 #include "counterswarm/nn/actor_critic.h"
 #include "counterswarm/rl/ppo/ppo.h"
 
@@ -29,7 +36,7 @@ namespace counterswarm::rl::ppo {
 
 class Policy {
  public:
-  /// The actor of `model` (shares its parameters; the critic is not kept).
+  /// The actor of `model` (the critic is not used).
   explicit Policy(const nn::ActorCritic& model);
   /// Loads the actor of checkpoint `path` with the env it was trained on. Throws Error
   /// naming the file on a missing, corrupt or mismatched checkpoint.
@@ -43,6 +50,8 @@ class Policy {
   /// Kind of the actor's embedding ("concat", "mean", "attention").
   const std::string& embedding_kind() const { return kind_; }
   int action_dim() const { return action_dim_; }
+  /// "fused" or "torch" (see the header).
+  const std::string& backend() const { return backend_; }
   /// σ per action dimension (exp of the trained log σ).
   std::span<const float> action_std() const { return std_; }
 
@@ -61,6 +70,8 @@ class Policy {
   bool bound_mean_ = false;
   std::string kind_;
   int action_dim_ = 0;
+  std::string backend_;
+  std::shared_ptr<const fused::ActorCritic> fused_;  // backend "fused"; shared by copies
   std::vector<float> std_;
   std::string env_name_;
   toml::table env_config_;
@@ -72,6 +83,8 @@ class Policy {
     ObsLayout layout;
     ObsTensors obs;
     std::vector<std::span<float>> spans;
+    fused::Context ctx;          // the fused forward's scratch
+    std::vector<int64_t> iota;   // rows 0..n−1
     Buffers() = default;
     Buffers(const Buffers&) {}
     Buffers& operator=(const Buffers&) {
