@@ -32,7 +32,8 @@ std::vector<QuadrotorState> Grid(const Fixture& f, int n) {
   std::vector<QuadrotorState> xs;
   xs.reserve(n);
   for (int i = 0; i < n; ++i) {
-    xs.push_back(physics::HoveringState(f.airframe, Eigen::Vector3d(2.0 * (i % 32), 2.0 * (i / 32), 10), 0.01 * i));
+    xs.push_back(physics::HoveringState(f.airframe, Eigen::Vector3d(2.0 * (i % 32), 2.0 * (i / 32), 10), 0.01 * i,
+                                        f.physics.DensityRatioAt(10)));
   }
   return xs;
 }
@@ -62,8 +63,8 @@ void BM_OpenLoop(benchmark::State& state) {
   Fixture f;
   std::vector<QuadrotorState> xs = Grid(f, n);
   std::vector<physics::MotorCommand> cmds(n);
-  const double u = physics::HoverSignal(f.airframe);
-  for (int i = 0; i < n; ++i) cmds[i].u = {u, u, u, u};  // exact hover: stays airborne
+  const double u = physics::HoverSignal(f.airframe, f.physics.DensityRatioAt(10));
+  for (int i = 0; i < n; ++i) cmds[i].u = {u, u, u, u};  // exact hover at 10 m: stays airborne
   int k = 0;
   for (auto _ : state) {
     for (int i = 0; i < n; ++i) {

@@ -1,12 +1,15 @@
 #include "counterswarm/control/cascade.h"
 
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <limits>
 
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
 #include "counterswarm/math/rotations.h"
+#include "counterswarm/physics/aero.h"
 #include "counterswarm/physics/airframe.h"
 
 namespace counterswarm::control {
@@ -58,7 +61,8 @@ TEST(Cascade, HoverHoldsPositionAndHeading) {
 }
 
 // Documented in docs/control.md: 5 m/s step from hover, default gains, generic quad:
-// overshoot < 5 %, inside ±5 % of the target after < 2 s, altitude within 5 cm.
+// overshoot < 5 %, inside ±5 % of the target after < 2 s, altitude within 5 cm, and the
+// drag-limited steady state of the P-only xy loop.
 TEST(Cascade, VelocityStepSettlesWithinDocumentedTimeAndOvershoot) {
   Sim s;
   s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
@@ -75,8 +79,60 @@ TEST(Cascade, VelocityStepSettlesWithinDocumentedTimeAndOvershoot) {
   EXPECT_LT(settle, 2.0);
   EXPECT_GT(settle, 0.5);  // it is a real step, not a teleport
   EXPECT_LT(zdev, 0.05);
-  EXPECT_NEAR(s.x.v_WB.x(), 5.0, 0.05);
+  // The velocity loop is P-only in xy (xy_i = 0, AirSim's), so it settles where its tilt
+  // xy_p (5 - v) just balances the drag at v: with AirSim's drag areas 4.92 m/s (1.6 %
+  // short; the old, 7.5x smaller frontal area left 0.2 %).
+  const double xy_p = s.params.velocity.xy_p, rho = s.airframe.air_density * s.physics.DensityRatioAt(10);
+  double lo = 4.0, hi = 5.0;
+  for (int i = 0; i < 60; ++i) {
+    const double v = 0.5 * (lo + hi);
+    (physics::LevelFlightSpeedAtTilt(s.airframe, xy_p * (5.0 - v), rho) > v ? lo : hi) = v;
+  }
+  EXPECT_NEAR(lo, 4.92, 0.01);
+  EXPECT_NEAR(s.x.v_WB.x(), lo, 0.01);
   EXPECT_NEAR(s.x.v_WB.y(), 0.0, 0.01);
+}
+
+// Cross-check (docs/physics.md): the 5 m/s step cannot beat physics. The fastest possible
+// rise to 4.5 m/s is at full tilt (attitude.max_tilt_rad) from the first instant, altitude
+// held, against AirSim's face drag (the 1-D force balance of LevelFlightSpeedAtTilt,
+// integrated here): 0.719 s for the generic quad. The cascade, which must first tilt and
+// then level out, takes longer (docs/physics.md lists both).
+TEST(Cascade, VelocityStepIsSlowerThanTheDragLimitedBound) {
+  Sim s;
+  s.physics.air_density_altitude = false;  // the bound is for sea-level air
+  const physics::QuadrotorParams& p = s.airframe;
+  const double tilt = s.params.attitude.max_tilt_rad, c = std::cos(tilt), sn = std::sin(tilt);
+  auto accel = [&](double v) {
+    Eigen::Vector3d F, tau;
+    physics::DragWrench(p, p.air_density, Eigen::Vector3d(c * v, 0, sn * v), Eigen::Vector3d::Zero(), &F, &tau);
+    const double thrust = (p.mass_kg * p.gravity - (-F.x() * sn + F.z() * c)) / c;
+    EXPECT_LT(thrust, 4 * p.rotors[0].max_thrust_n);  // altitude can be held all the way
+    return (thrust * sn + F.x() * c + F.z() * sn) / p.mass_kg;
+  };
+  double v = 0, t_min = 0;
+  const double dt = 1e-4;
+  while (v < 4.5) {
+    const double k1 = accel(v), k2 = accel(v + 0.5 * dt * k1), k3 = accel(v + 0.5 * dt * k2),
+                 k4 = accel(v + dt * k3);
+    v += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    t_min += dt;
+  }
+  EXPECT_NEAR(t_min, 0.719, 0.002);
+
+  s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
+  const Command cmd = Command::Velocity(Eigen::Vector3d(5, 0, 0));
+  double t_rise = -1;
+  for (int k = 0; k < 250 && t_rise < 0; ++k) {
+    s.Tick(cmd);
+    if (s.x.v_WB.x() >= 4.5) t_rise = (k + 1) * s.physics.tick_s();
+  }
+  ASSERT_GT(t_rise, 0);
+  EXPECT_GT(t_rise, t_min);
+  EXPECT_LT(t_rise, 1.5);
+  RecordProperty("t_rise_4_5_mps", std::to_string(t_rise));
+  RecordProperty("t_min_4_5_mps", std::to_string(t_min));
+  std::printf("5 m/s step: cascade reaches 4.5 m/s after %.3f s; drag-limited bound %.3f s\n", t_rise, t_min);
 }
 
 TEST(Cascade, MoveToPositionReachesGoalAndStops) {
@@ -150,12 +206,15 @@ TEST(Cascade, AltitudeAndRotateToYaw) {
   Sim s;
   s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);
   ASSERT_GT(s.FlyUntilDone(Command::Altitude(6.0), 15.0), 0);
-  EXPECT_NEAR(s.x.p_WB.z(), 6.0, 0.1);
+  EXPECT_NEAR(s.x.p_WB.z(), 6.0, s.params.arrive_tolerance_m);
   EXPECT_LT(s.x.p_WB.head<2>().norm(), 0.05);
+  // Rotate-to-yaw holds the position where the altitude command ended (within the arrive
+  // tolerance of 6 m; with AirSim's larger z drag area the descent ends nearer its edge).
+  const Eigen::Vector3d held = s.x.p_WB;
   const double t = s.FlyUntilDone(Command::RotateToYaw(-2.0), 10.0);
   ASSERT_GT(t, 0);
   EXPECT_NEAR(math::YawOf(s.x.q_WB), -2.0, 0.035);
-  EXPECT_LT((s.x.p_WB - Eigen::Vector3d(0, 0, 6)).norm(), 0.1);
+  EXPECT_LT((s.x.p_WB - held).norm(), 0.05) << s.x.p_WB.transpose() << " vs " << held.transpose();
 }
 
 TEST(Cascade, AttitudeAndRateModes) {

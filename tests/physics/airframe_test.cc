@@ -1,5 +1,6 @@
 #include "counterswarm/physics/airframe.h"
 
+#include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -135,6 +136,45 @@ TEST_F(AirframeFileTest, ConflictingAndMissingRotorLaws) {
   text = Replace(Generic(), "thrust_model = \"linear\"", "thrust_model = \"cubic\"");
   msg = ErrorOf([&] { LoadAirframe(Write(text)); });
   EXPECT_NE(msg.find("rotors.thrust_model"), std::string::npos) << msg;
+}
+
+// The drag and motor keys of issue 10: bad values are errors naming the key and its line.
+TEST_F(AirframeFileTest, BadDragAndMotorKeysNameTheKey) {
+  const struct {
+    const char* from;
+    const char* to;
+    const char* key;
+  } cases[] = {
+      {"drag_model = \"airsim\"", "drag_model = \"flat_plate\"", "aero.drag_model"},
+      {"propeller_height_m = 0.01", "propeller_height_m = -0.01", "aero.propeller_height_m"},
+      {"drag_min_speed_mps = 0.1", "drag_min_speed_mps = -1", "aero.drag_min_speed_mps"},
+      {"reaction_torque = \"command\"", "reaction_torque = \"filtered\"", "motor.reaction_torque"},
+      {"linear_drag_coefficient = 0.325", "linear_drag_coefficient = 0.325\nangular_drag_coefficient = 0.325",
+       "aero.angular_drag_coefficient"},
+  };
+  for (const auto& c : cases) {
+    const std::string text = Replace(Generic(), c.from, c.to);
+    const std::string path = Write(text);
+    const std::string msg = ErrorOf([&] { LoadAirframe(path); });
+    EXPECT_NE(msg.find(c.key), std::string::npos) << msg;
+    EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;
+  }
+  // rotor_disk_drag = true without a propeller diameter (kf/km rotor law) is an error.
+  std::string text = Replace(Generic(), "thrust_coefficient = 0.109919  # C_T", "kf_n_per_rpm2 = 1e-7");
+  text = Replace(text, "power_coefficient = 0.040164   # C_P", "km_nm_per_rpm2 = 1e-9");
+  text = Replace(text, "propeller_diameter_m = 0.2286  # m (9 in)", "");
+  const std::string msg = ErrorOf([&] { LoadAirframe(Write(text)); });
+  EXPECT_NE(msg.find("aero.rotor_disk_drag"), std::string::npos) << msg;
+}
+
+TEST(Airframe, DragModelsOfTheShippedAirframes) {
+  EXPECT_EQ(LoadAirframeByName("generic_quad").drag_model, DragModel::kAirSim);
+  const QuadrotorParams racer = LoadAirframeByName("racer");
+  EXPECT_EQ(racer.drag_model, DragModel::kRotorDiscs);
+  EXPECT_NEAR(racer.rotor_face_area_z, M_PI * 0.127 * 0.127 / 4, 1e-12);
+  EXPECT_NEAR(racer.rotor_face_area_xy, 0.127 * 0.01, 1e-12);
+  const QuadrotorParams cf = LoadAirframeByName("crazyflie2");
+  EXPECT_NEAR(cf.drag_area_B.z(), 0.065 * 0.065, 1e-12);  // body faces only
 }
 
 TEST_F(AirframeFileTest, MissingFileAndUnknownName) {

@@ -193,5 +193,85 @@ TEST(Contact, FrictionDeceleratesAtMuGAndStops) {
   EXPECT_EQ(s.v_WB, Eigen::Vector3d::Zero());
 }
 
+// The contact box rotates with the drone: rolled 30°, its lowest rotor tip reaches
+// R sin 30° + c cos 30° below the CG, so it touches the ground from higher than a level one.
+TEST(Contact, OrientedBoxTouchesTheGroundWithItsLowestCorner) {
+  const QuadrotorParams p = GenericQuad();
+  Scene scene;
+  PhysicsParams phys;
+  const double roll = M_PI / 6;
+  const double reach = p.collision_radius_m * std::sin(roll) + p.ground_clearance_m * std::cos(roll);
+  QuadrotorState s = HoveringState(p, Eigen::Vector3d(0, 0, 0.5 * (reach + p.ground_clearance_m)), 0);
+  s.q_WB = math::QuatFromEuler(roll, 0, 0);
+  s.motor = {0, 0, 0, 0};
+  s.v_WB.z() = -1.0;
+  ContactEvent e;
+  StepQuadrotor(p, scene, phys, All(0), &s, &e);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kGroundTouch);
+  EXPECT_NEAR(s.p_WB.z(), reach, 1e-9);  // pushed out to the corner's reach, not to c
+  EXPECT_GT(s.v_WB.z(), 0.0);            // bounced
+  // Level, at the same height, it is airborne and falls freely.
+  QuadrotorState level = HoveringState(p, Eigen::Vector3d(0, 0, 0.5 * (reach + p.ground_clearance_m)), 0);
+  level.motor = {0, 0, 0, 0};
+  StepQuadrotor(p, scene, phys, All(0), &level, &e);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kNone);
+}
+
+// Against a wall, a steeply pitched drone is thinner along x than the level one.
+TEST(Contact, OrientedBoxOverlapFollowsTheAttitude) {
+  const QuadrotorParams p = GenericQuad();
+  const Box wall{Eigen::Vector3d(1, -5, 0), Eigen::Vector3d(2, 5, 10)};
+  const Eigen::Vector3d at(1 - 0.8 * p.collision_radius_m, 0, 3);
+  EXPECT_TRUE(OverlapsBox(p, at, wall));
+  const Eigen::Quaterniond pitched = math::QuatFromEuler(0, 1.2, 0);
+  EXPECT_FALSE(OverlapsBox(p, at, wall, pitched));  // x reach R cos 1.2 + c sin 1.2 < 0.8 R
+  const Eigen::Quaterniond yawed = math::QuatFromYaw(M_PI / 4);  // square footprint corner first
+  EXPECT_TRUE(OverlapsBox(p, Eigen::Vector3d(1 - 1.2 * p.collision_radius_m, 0, 3), wall, yawed));
+  EXPECT_FALSE(OverlapsBox(p, Eigen::Vector3d(1 - 1.2 * p.collision_radius_m, 0, 3), wall));
+}
+
+// AirSim's contact preset (ContactMaterial::AirSim(): restitution 0.55, friction 0.5, ground
+// lock): landing straight on at 2 m/s (above rest_speed_mps, below crash_speed_mps) rests at
+// once; without the lock the same touchdown bounces with restitution 0.55; a landing that
+// slides faster than it descends is not "straight on" and bounces too.
+TEST(Contact, AirSimGroundLockRestsAStraightLanding) {
+  const QuadrotorParams p = GenericQuad();
+  PhysicsParams phys;
+  phys.drag = false;
+  auto touchdown = [&](const ContactMaterial& m, const Eigen::Vector3d& v, QuadrotorState* s) {
+    Scene scene;
+    scene.material = m;
+    *s = HoveringState(p, Eigen::Vector3d(0, 0, p.ground_clearance_m + 0.001), 0.3);
+    s->q_WB = math::QuatFromEuler(0.1, 0.05, 0.3);
+    s->motor = {0, 0, 0, 0};
+    s->v_WB = v;
+    ContactEvent e;
+    for (int i = 0; i < 5 && e.kind == ContactEvent::Kind::kNone; ++i) StepQuadrotor(p, scene, phys, All(0), s, &e);
+    return e;
+  };
+  const ContactMaterial airsim = ContactMaterial::AirSim();
+  EXPECT_DOUBLE_EQ(airsim.restitution, 0.55);
+  EXPECT_DOUBLE_EQ(airsim.friction, 0.5);
+  EXPECT_TRUE(airsim.ground_lock);
+  QuadrotorState s;
+  ContactEvent e = touchdown(airsim, Eigen::Vector3d(0.5, 0, -2), &s);
+  EXPECT_EQ(e.kind, ContactEvent::Kind::kGroundTouch);
+  EXPECT_TRUE(s.landed);
+  EXPECT_EQ(s.v_WB, Eigen::Vector3d::Zero());
+  EXPECT_DOUBLE_EQ(s.p_WB.z(), p.ground_clearance_m);
+  EXPECT_NEAR(math::YawOf(s.q_WB), 0.3, 1e-9);
+  EXPECT_NEAR(math::EulerFromQuat(s.q_WB).x(), 0.0, 1e-12);
+
+  ContactMaterial no_lock = airsim;
+  no_lock.ground_lock = false;
+  e = touchdown(no_lock, Eigen::Vector3d(0.5, 0, -2), &s);
+  EXPECT_FALSE(s.landed);
+  EXPECT_NEAR(s.v_WB.z(), 0.55 * e.impact_speed_mps, 1e-9);
+
+  e = touchdown(airsim, Eigen::Vector3d(2.5, 0, -2), &s);  // sliding faster than descending
+  EXPECT_FALSE(s.landed);
+  EXPECT_GT(s.v_WB.z(), 1.0);
+}
+
 }  // namespace
 }  // namespace counterswarm::physics

@@ -73,6 +73,25 @@ TEST(Maps, HorizontalDistance) {
   EXPECT_DOUBLE_EQ(HorizontalDistanceToBox(b, 5, 7), 5.0);
 }
 
+TEST(Maps, ContactPresetAirSimSetsAirSimsMaterial) {
+  MapConfig c;
+  c.name = "empty";
+  physics::Scene s = BuildMap(c);
+  EXPECT_DOUBLE_EQ(s.material.restitution, 0.2);
+  EXPECT_FALSE(s.material.ground_lock);
+  c.contact_preset = "airsim";
+  s = BuildMap(c);
+  EXPECT_DOUBLE_EQ(s.material.restitution, 0.55);
+  EXPECT_DOUBLE_EQ(s.material.friction, 0.5);
+  EXPECT_TRUE(s.material.ground_lock);
+  c.contact_preset = "custom";
+  c.ground_lock = true;
+  EXPECT_TRUE(BuildMap(c).material.ground_lock);
+  c.contact_preset = "bullet";
+  const std::string msg = testing::ErrorOf([&] { BuildMap(c); });
+  EXPECT_NE(msg.find("map.contact_preset"), std::string::npos) << msg;
+}
+
 TEST(Maps, BadConfigsAreErrors) {
   MapConfig c;
   c.name = "forest";

@@ -65,21 +65,29 @@ struct RotorsSection {
 
 struct MotorSection {
   double tau_s = 0.005;
+  std::string reaction_torque = "command";  // "command" (AirSim) or "motor" (lagged)
   template <class V>
-  void Visit(V& v) { v("tau_s", tau_s); }
+  void Visit(V& v) {
+    v("tau_s", tau_s);
+    v("reaction_torque", reaction_torque);
+  }
 };
 
 struct AeroSection {
   double air_density_kgm3 = 1.225;
+  std::string drag_model = "airsim";      // "airsim" or "rotor_discs"
   double linear_drag_coefficient = 0.325;
-  double angular_drag_coefficient = 0.325;
   bool rotor_disk_drag = true;
+  double propeller_height_m = 0.01;       // AirSim RotorParams::propeller_height
+  double drag_min_speed_mps = 0.1;        // AirSim FastPhysicsEngine::kDragMinVelocity
   template <class V>
   void Visit(V& v) {
     v("air_density_kgm3", air_density_kgm3);
+    v("drag_model", drag_model);
     v("linear_drag_coefficient", linear_drag_coefficient);
-    v("angular_drag_coefficient", angular_drag_coefficient);
     v("rotor_disk_drag", rotor_disk_drag);
+    v("propeller_height_m", propeller_height_m);
+    v("drag_min_speed_mps", drag_min_speed_mps);
   }
 };
 
@@ -146,8 +154,15 @@ QuadrotorParams Build(const AirframeFile& f, const Checker& c) {
             f.aero.air_density_kgm3);
   c.Require(std::isfinite(f.aero.linear_drag_coefficient) && f.aero.linear_drag_coefficient >= 0,
             "aero.linear_drag_coefficient", "must be >= 0, got {}", f.aero.linear_drag_coefficient);
-  c.Require(std::isfinite(f.aero.angular_drag_coefficient) && f.aero.angular_drag_coefficient >= 0,
-            "aero.angular_drag_coefficient", "must be >= 0, got {}", f.aero.angular_drag_coefficient);
+  c.Require(f.aero.drag_model == "airsim" || f.aero.drag_model == "rotor_discs", "aero.drag_model",
+            "must be 'airsim' or 'rotor_discs', got '{}'", f.aero.drag_model);
+  c.Require(std::isfinite(f.aero.propeller_height_m) && f.aero.propeller_height_m >= 0,
+            "aero.propeller_height_m", "must be >= 0 m, got {}", f.aero.propeller_height_m);
+  c.Require(std::isfinite(f.aero.drag_min_speed_mps) && f.aero.drag_min_speed_mps >= 0,
+            "aero.drag_min_speed_mps", "must be >= 0 m/s, got {}", f.aero.drag_min_speed_mps);
+  c.Require(f.motor.reaction_torque == "command" || f.motor.reaction_torque == "motor",
+            "motor.reaction_torque", "must be 'command' (AirSim) or 'motor' (lagged), got '{}'",
+            f.motor.reaction_torque);
 
   // Rotor law: thrust = kf rpm², torque = km rpm², from C_T/C_P (with rho, D) or given directly.
   const bool coeff = c.Has("rotors.thrust_coefficient") || c.Has("rotors.power_coefficient");
@@ -191,6 +206,7 @@ QuadrotorParams Build(const AirframeFile& f, const Checker& c) {
   p.gravity = f.gravity_mps2;
   p.thrust_model = r.thrust_model == "linear" ? ThrustModel::kLinear : ThrustModel::kQuadratic;
   p.motor_tau_s = f.motor.tau_s;
+  p.torque_from_command = f.motor.reaction_torque == "command";
   p.body_box_B = Eigen::Vector3d(b.box_m[0], b.box_m[1], b.box_m[2]);
 
   // QuadX: 0 front-right CCW, 1 rear-left CCW, 2 front-left CW, 3 rear-right CW.
@@ -230,23 +246,28 @@ QuadrotorParams Build(const AirframeFile& f, const Checker& c) {
   c.Require(p.ground_clearance_m > 0, "body.ground_clearance_m",
             "must be > 0 m (or give body.box_m with a height)");
 
-  // Drag: face areas of the body box, plus the rotor disks along z (AirSim's rotor drag faces).
+  // Drag faces (physics/aero.h). Body box faces: front/back b_y b_z, left/right b_x b_z,
+  // top/bottom b_x b_y. AirSim (MultiRotorPhysicsBody::createDragVertices) lumps the rotors
+  // into them: per rotor pi D^2 ("propeller_area") on z and pi D h ("propeller_xsection") on
+  // x and y. rotor_discs puts a face pair per axis at each hub instead: the disc pi D^2 / 4
+  // on z and the edge-on disc D h on x and y.
+  c.Require(!(c.Has("aero.rotor_disk_drag") && f.aero.rotor_disk_drag) || prop_r > 0, "aero.rotor_disk_drag",
+            "true needs rotors.propeller_diameter_m (rotor faces are sized from D)");
   const double bx = b.box_m[0], by = b.box_m[1], bz = b.box_m[2];
-  const double disk = math::kPi * prop_r * prop_r;
+  const double D = 2 * prop_r, h = f.aero.propeller_height_m;
+  const double rotors = f.aero.rotor_disk_drag && prop_r > 0 ? kNumRotors : 0.0;
   p.air_density = rho;
   p.linear_drag_coefficient = f.aero.linear_drag_coefficient;
-  p.angular_drag_coefficient = f.aero.angular_drag_coefficient;
-  p.drag_area_B = Eigen::Vector3d(by * bz, bx * bz, bx * by + (f.aero.rotor_disk_drag ? 4 * disk : 0.0));
-  // Angular drag c_i = 1/2 rho Cd (sum over plates of width w, lever span s: w s⁴ / 32,
-  // plus rotor disks of area A at lever d: A d³). Roll: plates normal to z (width bx, span
-  // by) and to y (width bx, span bz), disks at lever a; pitch alike; yaw: plates normal to
-  // x (width bz, span by) and to y (width bz, span bx); disks are edge-on for yaw.
-  const double k = 0.5 * rho * f.aero.angular_drag_coefficient;
-  const double rotor_term = f.aero.rotor_disk_drag ? 4 * disk * a * a * a : 0.0;
-  auto plate = [](double w, double s) { return w * s * s * s * s / 32.0; };
-  p.angular_drag_B = k * Eigen::Vector3d(plate(bx, by) + plate(bx, bz) + rotor_term,
-                                         plate(by, bx) + plate(by, bz) + rotor_term,
-                                         plate(bz, by) + plate(bz, bx));
+  p.drag_min_speed_mps = f.aero.drag_min_speed_mps;
+  p.drag_area_B = Eigen::Vector3d(by * bz, bx * bz, bx * by);
+  if (f.aero.drag_model == "airsim") {
+    p.drag_model = DragModel::kAirSim;
+    p.drag_area_B += rotors * Eigen::Vector3d(math::kPi * D * h, math::kPi * D * h, math::kPi * D * D);
+  } else {
+    p.drag_model = DragModel::kRotorDiscs;
+    p.rotor_face_area_xy = rotors > 0 ? D * h : 0.0;
+    p.rotor_face_area_z = rotors > 0 ? 0.25 * math::kPi * D * D : 0.0;
+  }
 
   // Derived checks: it must be able to fly.
   c.Require(ThrustToWeight(p) > 1.0, has_rpm ? "rotors.max_rpm" : "rotors.thrust_to_weight",
@@ -306,10 +327,14 @@ propeller_diameter_m = 0.2286
 max_rpm = 6396.667
 [motor]
 tau_s = 0.005
+reaction_torque = "command"
 [aero]
 air_density_kgm3 = 1.225
+drag_model = "airsim"
 linear_drag_coefficient = 0.325
-angular_drag_coefficient = 0.325
+rotor_disk_drag = true
+propeller_height_m = 0.01
+drag_min_speed_mps = 0.1
 )";
 }  // namespace
 

@@ -1,6 +1,6 @@
 // Airframes as data: data/airframes/<name>.toml describe a quadrotor by its physical
 // constants (mass, body box, motor masses, arm length, rotor coefficients); the loader
-// derives the model (inertia, max thrust and torque per rotor, drag areas, angular drag)
+// derives the model (inertia, max thrust and torque per rotor, drag faces)
 // and validates it. docs/physics.md lists every key. Errors name file, key and line.
 #pragma once
 

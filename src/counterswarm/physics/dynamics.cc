@@ -29,6 +29,8 @@ void PhysicsParams::Validate() const {
   ThrowUnless(substeps_per_tick >= 1 && substeps_per_tick <= 10000,
               "physics.substeps_per_tick must be in [1, 10000], got {}", substeps_per_tick);
   ThrowUnless(wind_W.allFinite(), "physics.wind_mps must be finite");
+  ThrowUnless(std::isfinite(origin_altitude_m) && origin_altitude_m >= -1000 && origin_altitude_m <= 10000,
+              "physics.origin_altitude_m must be in [-1000, 10000] m, got {}", origin_altitude_m);
   ThrowUnless(std::isfinite(crash_speed_mps) && crash_speed_mps > 0,
               "physics.crash_speed_mps must be > 0 m/s, got {}", crash_speed_mps);
   ThrowUnless(std::isfinite(rest_speed_mps) && rest_speed_mps >= 0 && rest_speed_mps < crash_speed_mps,
@@ -52,9 +54,11 @@ struct Derivative {
   Eigen::Vector4d dq;  // coefficients (x, y, z, w) as Eigen stores them
 };
 
-// Net force (N, world) and torque (N·m, body) on the rigid body for rotor wrench
-// (F_rotor_B, tau_rotor_B) at state (v, q, w).
-inline void Wrench(const QuadrotorParams& params, const PhysicsParams& physics,
+// Net force (N, world) and torque (N·m, body) on the rigid body for the sea-level rotor
+// wrench (F_rotor_B, tau_rotor_B) at state (v, q, w). Rotor forces and drag are both
+// proportional to the air density, so the sum at sea level is scaled by density_ratio once
+// (the ratio's latency then overlaps the drag).
+inline void Wrench(const QuadrotorParams& params, const PhysicsParams& physics, double density_ratio,
                    const Eigen::Vector3d& F_rotor_B, const Eigen::Vector3d& tau_rotor_B,
                    const Eigen::Vector3d& v_W, const Eigen::Quaterniond& q,
                    const Eigen::Vector3d& w_B, Eigen::Vector3d* F_W, Eigen::Vector3d* tau_B) {
@@ -63,20 +67,21 @@ inline void Wrench(const QuadrotorParams& params, const PhysicsParams& physics,
   if (physics.drag) {
     const Eigen::Vector3d v_air_B = q.conjugate() * (v_W - physics.wind_W);
     Eigen::Vector3d Fd, taud;
-    DragWrench(params, v_air_B, w_B, &Fd, &taud);
+    DragWrench(params, params.air_density, v_air_B, w_B, &Fd, &taud);
     F_B += Fd;
     *tau_B += taud;
   }
-  *F_W = q * F_B;
+  *tau_B *= density_ratio;
+  *F_W = q * (density_ratio * F_B);
   F_W->z() -= params.mass_kg * params.gravity;
 }
 
-Derivative Deriv(const QuadrotorParams& params, const PhysicsParams& physics,
+Derivative Deriv(const QuadrotorParams& params, const PhysicsParams& physics, double density_ratio,
                  const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
                  const Eigen::Vector3d& tau_rotor_B, const Eigen::Vector3d& v,
                  const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
   Eigen::Vector3d F_W, tau_B;
-  Wrench(params, physics, F_rotor_B, tau_rotor_B, v, q, w, &F_W, &tau_B);
+  Wrench(params, physics, density_ratio, F_rotor_B, tau_rotor_B, v, q, w, &F_W, &tau_B);
   Derivative d;
   d.dp = v;
   d.dv = F_W / params.mass_kg;
@@ -86,7 +91,7 @@ Derivative Deriv(const QuadrotorParams& params, const PhysicsParams& physics,
   return d;
 }
 
-void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics,
+void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics, double density_ratio,
                   const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
                   const Eigen::Vector3d& tau_rotor_B, double h, QuadrotorState* s) {
   const Eigen::Vector3d p0 = s->p_WB, v0 = s->v_WB, w0 = s->w_WB_B;
@@ -100,13 +105,13 @@ void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics,
   };
   Eigen::Vector3d v, w;
   Eigen::Quaterniond q;
-  const Derivative k1 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v0, s->q_WB, w0);
+  const Derivative k1 = Deriv(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, v0, s->q_WB, w0);
   at(k1, 0.5 * h, &v, &q, &w);
-  const Derivative k2 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  const Derivative k2 = Deriv(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
   at(k2, 0.5 * h, &v, &q, &w);
-  const Derivative k3 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  const Derivative k3 = Deriv(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
   at(k3, h, &v, &q, &w);
-  const Derivative k4 = Deriv(params, physics, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
+  const Derivative k4 = Deriv(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, v, q, w);
   const double c = h / 6.0;
   s->p_WB = p0 + c * (k1.dp + 2 * k2.dp + 2 * k3.dp + k4.dp);
   s->v_WB = v0 + c * (k1.dv + 2 * k2.dv + 2 * k3.dv + k4.dv);
@@ -122,7 +127,7 @@ void IntegrateRk4(const QuadrotorParams& params, const PhysicsParams& physics,
 // seen from the frame rotated by half a step), and the new rate is w_new = I^-1 dq^-1 L_B.
 // A torque-free body so keeps its world angular momentum exactly and its energy to second
 // order in h; no libm call on the common path.
-void IntegrateEuler(const QuadrotorParams& params, const PhysicsParams& physics,
+void IntegrateEuler(const QuadrotorParams& params, const PhysicsParams& physics, double density_ratio,
                     const Eigen::Matrix3d& I_inv, const Eigen::Vector3d& F_rotor_B,
                     const Eigen::Vector3d& tau_rotor_B, double h, QuadrotorState* s) {
   const Eigen::Matrix3d R = s->q_WB.toRotationMatrix();
@@ -131,17 +136,18 @@ void IntegrateEuler(const QuadrotorParams& params, const PhysicsParams& physics,
   if (physics.drag) {
     const Eigen::Vector3d v_air_B = R.transpose() * (s->v_WB - physics.wind_W);
     Eigen::Vector3d Fd, taud;
-    DragWrench(params, v_air_B, s->w_WB_B, &Fd, &taud);
+    DragWrench(params, params.air_density, v_air_B, s->w_WB_B, &Fd, &taud);
     F_B += Fd;
     tau_B += taud;
   }
-  Eigen::Vector3d a_W = (R * F_B) / params.mass_kg;
+  // Sea-level rotor + drag forces, scaled by the density ratio once (see Wrench).
+  Eigen::Vector3d a_W = (R * F_B) * (density_ratio / params.mass_kg);
   a_W.z() -= params.gravity;
   const Eigen::Vector3d v_new = s->v_WB + h * a_W;
   s->p_WB += 0.5 * h * (s->v_WB + v_new);
   s->v_WB = v_new;
 
-  const Eigen::Vector3d L_B = params.I_B * s->w_WB_B + h * tau_B;
+  const Eigen::Vector3d L_B = params.I_B * s->w_WB_B + (h * density_ratio) * tau_B;
   // L seen from the frame rotated by theta = w_start h / 2 (second-order rotation).
   const Eigen::Vector3d theta = (0.5 * h) * (I_inv * L_B);
   const Eigen::Vector3d txL = theta.cross(L_B);
@@ -178,11 +184,20 @@ int StepQuadrotor(const QuadrotorParams& params, const Scene& scene, const Physi
   const double h = physics.substep_s;
   const QuadrotorState saved = *state;
 
-  UpdateMotors(cmd, MotorLagAlpha(params.motor_tau_s, h), state);
+  // The lag factor depends only on (tau, h): remember the last pair per thread, so the
+  // exp() runs once per airframe/substep change instead of every substep (same bits).
+  thread_local double lag_tau = -1.0, lag_h = -1.0, lag_alpha = 1.0;
+  if (params.motor_tau_s != lag_tau || h != lag_h) {
+    lag_tau = params.motor_tau_s;
+    lag_h = h;
+    lag_alpha = MotorLagAlpha(lag_tau, lag_h);
+  }
+  UpdateMotors(cmd, lag_alpha, state);
+  const double density_ratio = physics.DensityRatioAt(state->p_WB.z());
   Eigen::Vector3d F_rotor_B, tau_rotor_B;
-  RotorWrench(params, state->motor, &F_rotor_B, &tau_rotor_B);
+  RotorWrench(params, state->motor, cmd.u, 1.0, &F_rotor_B, &tau_rotor_B);  // sea level; scaled below
   const Eigen::Quaterniond& q = state->q_WB;
-  const double lift_W_z = F_rotor_B.z() * (1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
+  const double lift_W_z = density_ratio * F_rotor_B.z() * (1.0 - 2.0 * (q.x() * q.x() + q.y() * q.y()));
 
   // A landed vehicle stays exactly put until its rotors lift more than its weight.
   if (state->landed) {
@@ -197,9 +212,9 @@ int StepQuadrotor(const QuadrotorParams& params, const Scene& scene, const Physi
 
   const Eigen::Matrix3d I_inv = InverseInertia(params.I_B);
   if (physics.integrator == Integrator::kRk4) {
-    IntegrateRk4(params, physics, I_inv, F_rotor_B, tau_rotor_B, h, state);
+    IntegrateRk4(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, h, state);
   } else {
-    IntegrateEuler(params, physics, I_inv, F_rotor_B, tau_rotor_B, h, state);
+    IntegrateEuler(params, physics, density_ratio, I_inv, F_rotor_B, tau_rotor_B, h, state);
   }
   const ContactEvent e = ResolveContacts(params, scene, physics, lift_W_z, state);
 
@@ -237,12 +252,12 @@ QuadrotorState RestingState(const QuadrotorParams& params, const Scene& scene, d
 }
 
 QuadrotorState HoveringState(const QuadrotorParams& params, const Eigen::Vector3d& p_W,
-                             double yaw_rad) {
+                             double yaw_rad, double density_ratio) {
   QuadrotorState s;
   s.p_WB = p_W;
   s.q_WB = math::QuatFromYaw(yaw_rad);
   s.landed = false;
-  const double u = HoverSignal(params);
+  const double u = HoverSignal(params, density_ratio);
   s.motor = {u, u, u, u};
   return s;
 }

@@ -13,8 +13,8 @@ double ThrustToWeight(const QuadrotorParams& params) {
   return total / (params.mass_kg * params.gravity);
 }
 
-double HoverSignal(const QuadrotorParams& params) {
-  const double tw = ThrustToWeight(params);
+double HoverSignal(const QuadrotorParams& params, double density_ratio) {
+  const double tw = ThrustToWeight(params) * density_ratio;
   if (tw <= 0) return 1.0;
   const double f = 1.0 / tw;  // thrust fraction each rotor must give
   return params.thrust_model == ThrustModel::kLinear ? f : std::sqrt(f);

@@ -28,6 +28,12 @@ enum class ThrustModel {
   kQuadratic,  // rotor speed = u * max_rpm; thrust = kf * rpm^2 (physical rotor law)
 };
 
+/// Aerodynamic drag layout (docs/physics.md, "Drag").
+enum class DragModel {
+  kAirSim,      // AirSim's six faces: body box + 4 pi D^2 on z + 4 pi D h on x, y; no angular drag
+  kRotorDiscs,  // body box faces + per-hub faces: disc pi D^2 / 4 on z, D h on x, y (angular drag)
+};
+
 /// One rotor: position in the body frame, spin direction, thrust and torque limits.
 struct Rotor {
   Eigen::Vector3d p_BR = Eigen::Vector3d::Zero();  // m, rotor hub in body frame
@@ -45,13 +51,20 @@ struct QuadrotorParams {
   std::array<Rotor, kNumRotors> rotors{};
   ThrustModel thrust_model = ThrustModel::kLinear;
   double motor_tau_s = 0.005;  // s, first-order motor lag time constant
-  // Quadratic drag (physics/aero.h): F_i = -0.5 rho Cd A_i |v_i| v_i per body axis i, with
-  // v the air-relative velocity in B; tau_i = -angular_drag_B_i |w_i| w_i.
-  double air_density = 1.225;                                 // kg/m³
-  Eigen::Vector3d drag_area_B{0.0044, 0.0072, 0.0198};        // m², projected areas seen along x, y, z
-  double linear_drag_coefficient = 0.325;                     // Cd of the body box (AirSim: 1.3 / 4)
-  double angular_drag_coefficient = 0.325;                    // Cd used to derive angular_drag_B
-  Eigen::Vector3d angular_drag_B{1.4e-4, 1.4e-4, 2.0e-5};     // N·m·s², rotational drag per axis
+  // Drag (physics/aero.h), AirSim's per-face model (MultiRotorPhysicsBody::createDragVertices,
+  // FastPhysicsEngine::getDragWrench): a face with outward normal n at r_B sees the vertex
+  // velocity u = v_air_B + w x r_B; if n.u > drag_min_speed_mps it gets the force
+  // -n 1/2 rho Cd A (n.u)^2 and the torque r_B x F. drag_area_B holds the areas of the
+  // central face pairs (normals +-x, +-y, +-z at the CG axes; no torque); rotor_face_area_*
+  // the faces at each rotor hub (DragModel::kRotorDiscs only; they carry the angular drag).
+  DragModel drag_model = DragModel::kAirSim;
+  double air_density = 1.225;                                 // kg/m³ at sea level (altitude 0)
+  Eigen::Vector3d drag_area_B{0.033127, 0.035927, 0.676493};  // m², central faces seen along x, y, z
+  double rotor_face_area_xy = 0.0;                            // m², per rotor hub, faces +-x and +-y
+  double rotor_face_area_z = 0.0;                             // m², per rotor hub, faces +-z
+  double linear_drag_coefficient = 0.325;                     // Cd of every face (AirSim: 1.3 / 4)
+  double drag_min_speed_mps = 0.1;                            // m/s, AirSim's kDragMinVelocity
+  bool torque_from_command = true;  // reaction torque from the unfiltered command (AirSim), else the lagged motor
   Eigen::Vector3d body_box_B{0.18, 0.11, 0.04};               // m, body box size (x, y, z)
   double collision_radius_m = 0.25;                           // m, bounding sphere for box contacts
   double ground_clearance_m = 0.02;                           // m, CG height above a surface when resting
@@ -93,8 +106,10 @@ inline double ThrustFraction(ThrustModel model, double u) {
 }
 
 /// Motor signal at which the four rotors together carry the weight (level hover), in [0, 1]
-/// only when the airframe can hover; 0.587 for the generic quad's linear model.
-double HoverSignal(const QuadrotorParams& params);
+/// only when the airframe can hover; 0.587 for the generic quad's linear model at sea
+/// level. Thrust scales with the air density ratio rho(h) / rho(0) (physics/aero.h,
+/// AirDensityRatio; PhysicsParams::DensityRatioAt gives it for a world height).
+double HoverSignal(const QuadrotorParams& params, double density_ratio = 1.0);
 
 /// Sum of max_thrust_n over the rotors divided by the weight (thrust-to-weight ratio).
 double ThrustToWeight(const QuadrotorParams& params);

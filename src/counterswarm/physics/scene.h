@@ -19,6 +19,13 @@ struct Box {
 struct ContactMaterial {
   double restitution = 0.2;  // normal velocity kept after impact (0 = plastic, 1 = elastic)
   double friction = 0.6;     // Coulomb coefficient for sliding on a surface
+  // AirSim's "ground lock" (FastPhysicsEngine::getNextKinematicsOnCollision): landing straight
+  // on an upward surface (body z within 0.25 of the normal, descending faster than moving
+  // sideways) does not bounce: the vehicle rests at once, levelled, heading kept.
+  bool ground_lock = false;
+
+  /// AirSim's values (MultiRotorParams::Params restitution 0.55, friction 0.5; ground lock on).
+  static ContactMaterial AirSim() { return ContactMaterial{0.55, 0.5, true}; }
 };
 
 struct Scene {

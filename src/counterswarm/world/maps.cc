@@ -31,6 +31,8 @@ void MapConfig::Validate() const {
   ThrowUnless(restitution >= 0 && restitution <= 1, "map.restitution must be in [0, 1], got {}",
               restitution);
   ThrowUnless(friction >= 0, "map.friction must be >= 0, got {}", friction);
+  ThrowUnless(contact_preset == "custom" || contact_preset == "airsim",
+              "map.contact_preset must be 'custom' or 'airsim', got '{}'", contact_preset);
 }
 
 double HorizontalDistanceToBox(const physics::Box& box, double x, double y) {
@@ -58,6 +60,8 @@ physics::Scene BuildMap(const MapConfig& config) {
   scene.bounds_max_W = {config.bounds_max_m[0], config.bounds_max_m[1], config.bounds_max_m[2]};
   scene.material.restitution = config.restitution;
   scene.material.friction = config.friction;
+  scene.material.ground_lock = config.ground_lock;
+  if (config.contact_preset == "airsim") scene.material = physics::ContactMaterial::AirSim();
   if (config.name == "empty") return scene;
 
   // blocks: rejection sampling in a fixed order; each draw uses a fixed number of numbers so

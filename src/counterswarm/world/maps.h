@@ -33,6 +33,9 @@ struct MapConfig {
   std::array<double, 3> bounds_max_m = {100.0, 100.0, 80.0};    // when left); min==max: off
   double restitution = 0.2;     // ground/box normal restitution (0 plastic .. 1 elastic)
   double friction = 0.6;        // Coulomb friction coefficient of ground and boxes
+  bool ground_lock = false;     // AirSim's ground lock: landing straight on rests at once
+  std::string contact_preset = "custom";  // "custom" (the three keys above) or "airsim":
+                                          // restitution 0.55, friction 0.5, ground lock on
 
   template <class V>
   void Visit(V& v) {
@@ -49,6 +52,8 @@ struct MapConfig {
     v("bounds_max_m", bounds_max_m);
     v("restitution", restitution);
     v("friction", friction);
+    v("ground_lock", ground_lock);
+    v("contact_preset", contact_preset);
   }
   /// Throws Error naming the key for unknown map names or inconsistent ranges.
   void Validate() const;

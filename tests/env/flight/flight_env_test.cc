@@ -334,8 +334,13 @@ TEST(FlightEpisode, TimeOutTruncatesAtTheEpisodeLengthAndHoldingTheGoalWins) {
   EXPECT_FALSE(s.loss);
   EXPECT_EQ(s.extra[kSuccessStat], 1.0);
   EXPECT_EQ(s.extra[kCrashedStat], 0.0);
-  EXPECT_LT(s.extra[kFinalDistanceStat], 0.01);
-  EXPECT_LT(s.extra[kFinalSpeedStat], 0.01);
+  // The zero action is the sea-level hover signal; at 1.5 m the air is thinner by
+  // 1 - rho(1.5 m)/rho(0) = 1.4e-4 (physics.air_density_altitude, AirSim's density ratio),
+  // so it sinks at g (1 - sigma): 2.5 cm after the 6 s episode (below drag's 0.1 m/s cutoff).
+  const double sink = 9.81 * (1 - c.physics.DensityRatioAt(goal.z()));
+  const double t_ep = c.max_ticks() * c.physics.tick_s();
+  EXPECT_NEAR(s.extra[kFinalDistanceStat], 0.5 * sink * t_ep * t_ep, 1e-3);
+  EXPECT_NEAR(s.extra[kFinalSpeedStat], sink * t_ep, 1e-3);
   EXPECT_NEAR(s.team_reward, 300 * c.reward.alive, 1e-3);
   EXPECT_THROW(env.Step(Act(0, 0, 0, 0)), Error);
 }
