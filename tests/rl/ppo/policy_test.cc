@@ -120,10 +120,36 @@ TEST(Policy, FusedBackendRefusesMismatchedObservations) {
   std::vector<float> a(6);
   EXPECT_NE(testing::ErrorOf([&] { p.Act(a); }).find("not quantity invariant"),
             std::string::npos);
-  PerimeterPpo mean(TinyPerimeter("mean"));
-  Policy m(mean.model());
-  m.Observations(env::perimeter::MakeEnvSpec(bigger), 3);  // other set sizes are fine
-  EXPECT_NO_THROW(m.Act(a));
+}
+
+// Set embeddings run at other swarm sizes than trained, and the fused policy acts there as
+// the libtorch one with the same weights (same seed: the same initialisation).
+TEST(Policy, FusedBackendActsAtOtherSwarmSizesAsLibtorch) {
+  for (const std::string kind : {"mean", "attention"}) {
+    auto c = TinyPerimeter(kind);
+    PerimeterPpo fused_ppo(c);
+    c.model.backend = "torch";
+    PerimeterPpo torch_ppo(c);
+    Policy f(fused_ppo.model()), t(torch_ppo.model());
+    ASSERT_EQ(f.backend(), "fused");
+    ASSERT_EQ(t.backend(), "torch");
+    for (const auto& [defenders, attackers] : {std::pair{3, 2}, std::pair{8, 12}, std::pair{2, 1}}) {
+      auto env = c.env;
+      env.num_defenders = defenders;
+      env.num_attackers = attackers;
+      const env::EnvSpec spec = env::perimeter::MakeEnvSpec(env);
+      const int64_t rows = 40;
+      const auto& fo = f.Observations(spec, rows);
+      const auto& to = t.Observations(spec, rows);
+      FillRandom(fo, 8, &spec);
+      FillRandom(to, 8, &spec);
+      std::vector<float> af(rows * 2), at(rows * 2);
+      f.Act(af);
+      t.Act(at);
+      ExpectClose(af, at, kind + " at " + std::to_string(defenders) + "v" +
+                              std::to_string(attackers));
+    }
+  }
 }
 
 TEST(Policy, SamplingIsSeededAndScaledBySigma) {

@@ -72,6 +72,23 @@ const std::vector<std::span<float>>& Policy::Observations(const env::EnvSpec& sp
     buf_.obs = ObsTensors::Zeros(rows, spec);
     buf_.spans = buf_.obs.Spans();
     buf_.shape_key = std::move(key);
+    buf_.sized.reset();
+    const nn::SetDims& d = buf_.layout.dims;
+    const fused::Dims& t = fused_ ? fused_->spec().dims : fused::Dims{};
+    if (fused_ && fused_->spec().actor.kind != "concat" &&
+        (d.max_mates != t.max_mates || d.max_foes != t.max_foes)) {
+      fused::NetSpec sized = fused_->spec();
+      sized.dims.max_mates = static_cast<int>(d.max_mates);
+      sized.dims.max_foes = static_cast<int>(d.max_foes);
+      auto net = std::make_shared<fused::ActorCritic>(sized);
+      ThrowUnless(net->num_params() == fused_->num_params(),
+                  "Policy: the fused network for {} teammates and {} opponents has {} "
+                  "parameters, the trained one {}",
+                  d.max_mates, d.max_foes, net->num_params(), fused_->num_params());
+      std::copy_n(fused_->params(), fused_->num_params(), net->params());
+      net->RefreshCopies();
+      buf_.sized = std::move(net);
+    }
   }
   return buf_.spans;
 }
@@ -107,11 +124,12 @@ void Policy::Act(std::span<float> actions) {
       buf_.iota.resize(rows);
       for (int64_t i = 0; i < rows; ++i) buf_.iota[i] = i;
     }
+    const fused::ActorCritic& net = buf_.sized ? *buf_.sized : *fused_;
     // Chunks bound the scratch (a 1000-agent swarm is one call).
     constexpr int64_t kChunk = 256;
     for (int64_t b0 = 0; b0 < rows; b0 += kChunk) {
-      fused_->Forward(buf_.ctx, in, buf_.iota.data() + b0, std::min(kChunk, rows - b0),
-                      actions.data() + b0 * action_dim_, nullptr);
+      net.Forward(buf_.ctx, in, buf_.iota.data() + b0, std::min(kChunk, rows - b0),
+                  actions.data() + b0 * action_dim_, nullptr);
     }
     return;
   }

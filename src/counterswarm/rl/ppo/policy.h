@@ -84,6 +84,9 @@ class Policy {
     ObsTensors obs;
     std::vector<std::span<float>> spans;
     fused::Context ctx;          // the fused forward's scratch
+    // The fused network for these set sizes when they differ from the trained ones (a
+    // fused embedding's strides are its construction sizes; the parameters are the same).
+    std::shared_ptr<const fused::ActorCritic> sized;
     std::vector<int64_t> iota;   // rows 0..n−1
     Buffers() = default;
     Buffers(const Buffers&) {}
