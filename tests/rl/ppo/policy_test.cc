@@ -133,7 +133,9 @@ TEST(Policy, FusedBackendActsAtOtherSwarmSizesAsLibtorch) {
     Policy f(fused_ppo.model()), t(torch_ppo.model());
     ASSERT_EQ(f.backend(), "fused");
     ASSERT_EQ(t.backend(), "torch");
-    for (const auto& [defenders, attackers] : {std::pair{3, 2}, std::pair{8, 12}, std::pair{2, 1}}) {
+    // 300 attackers: beyond the fused attention's 256 slots, where it falls back to libtorch.
+    for (const auto& [defenders, attackers] :
+         {std::pair{3, 2}, std::pair{8, 12}, std::pair{2, 1}, std::pair{4, 300}}) {
       auto env = c.env;
       env.num_defenders = defenders;
       env.num_attackers = attackers;

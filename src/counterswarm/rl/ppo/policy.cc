@@ -73,6 +73,7 @@ const std::vector<std::span<float>>& Policy::Observations(const env::EnvSpec& sp
     buf_.spans = buf_.obs.Spans();
     buf_.shape_key = std::move(key);
     buf_.sized.reset();
+    buf_.torch_only = false;
     const nn::SetDims& d = buf_.layout.dims;
     const fused::Dims& t = fused_ ? fused_->spec().dims : fused::Dims{};
     if (fused_ && fused_->spec().actor.kind != "concat" &&
@@ -80,7 +81,15 @@ const std::vector<std::span<float>>& Policy::Observations(const env::EnvSpec& sp
       fused::NetSpec sized = fused_->spec();
       sized.dims.max_mates = static_cast<int>(d.max_mates);
       sized.dims.max_foes = static_cast<int>(d.max_foes);
-      auto net = std::make_shared<fused::ActorCritic>(sized);
+      std::shared_ptr<fused::ActorCritic> net;
+      try {
+        net = std::make_shared<fused::ActorCritic>(sized);
+      } catch (const Error&) {
+        // Beyond the fused kernels' limits (attention: 256 opponent slots, e.g. 1000 v
+        // 1000): these buffers act through libtorch, which has none.
+        buf_.torch_only = true;
+        return buf_.spans;
+      }
       ThrowUnless(net->num_params() == fused_->num_params(),
                   "Policy: the fused network for {} teammates and {} opponents has {} "
                   "parameters, the trained one {}",
@@ -100,7 +109,7 @@ void Policy::Act(std::span<float> actions) {
               "Policy::Act: {} action values expected, the buffer has {}", rows * action_dim_,
               actions.size());
   const nn::SetBatch batch = buf_.obs.Batch(buf_.layout);
-  if (fused_) {
+  if (fused_ && !buf_.torch_only) {
     // The checks the libtorch embeddings make (nn/embedding.cc), with their messages.
     const fused::Dims& d = fused_->spec().dims;
     const int64_t mates = batch.mates.size(1), foes = batch.foes.size(1);

@@ -13,7 +13,8 @@
 // Backend: the model's `model.backend`. With "fused" (the default) Act runs the fused
 // network (fused/, a copy of the parameters taken at construction; several times faster
 // than libtorch at these sizes, equal to it within float rounding); with "torch" the
-// libtorch modules, which share the model's parameters.
+// libtorch modules, which share the model's parameters. Set sizes beyond the fused kernels'
+// limits (attention: 256 opponent slots) act through libtorch under either backend.
 #pragma once
 
 #include <cstdint>
@@ -87,6 +88,7 @@ class Policy {
     // The fused network for these set sizes when they differ from the trained ones (a
     // fused embedding's strides are its construction sizes; the parameters are the same).
     std::shared_ptr<const fused::ActorCritic> sized;
+    bool torch_only = false;  // sizes beyond the fused kernels' limits: act with libtorch
     std::vector<int64_t> iota;   // rows 0..n−1
     Buffers() = default;
     Buffers(const Buffers&) {}
