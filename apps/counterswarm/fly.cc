@@ -41,11 +41,12 @@ struct FlyCli {
   bool force = false;
 };
 
-// config::FromFile, with the file named in range errors that Validate() raises too.
-template <class C>
-C Load(const std::string& path, const std::vector<std::string>& overrides) {
+// load(), with the file named in errors that name neither it nor --set (FILE:LINE where
+// the error names a key of the file: world/config_file.h).
+template <class F>
+auto Load(const std::string& path, F load) {
   try {
-    return config::FromFile<C>(path, overrides);
+    return load();
   } catch (const Error& e) {
     const std::string what = e.what();
     if (what.rfind(path, 0) == 0 || what.rfind("--set", 0) == 0) throw;
@@ -161,10 +162,13 @@ void RunFlyCommand(const FlyCli& cli) {
               "give the settings either as --settings or as --config, not both");
   const std::string settings =
       cli.settings_file.empty() ? cli.config.config_file : cli.settings_file;
-  world::FlyConfig cfg = settings.empty()
-                             ? config::FromOverrides<world::FlyConfig>(cli.config.overrides)
-                             : Load<world::FlyConfig>(settings, cli.config.overrides);
-  if (!cli.mission_file.empty()) cfg.mission = Load<world::Mission>(cli.mission_file, {});
+  world::FlyConfig cfg =
+      settings.empty()
+          ? world::FlyConfigFromOverrides(cli.config.overrides)
+          : Load(settings, [&] { return world::LoadFlyConfig(settings, cli.config.overrides); });
+  if (!cli.mission_file.empty()) {
+    cfg.mission = Load(cli.mission_file, [&] { return world::LoadMission(cli.mission_file); });
+  }
   if (cli.seed >= 0) {
     cfg.world.seed = static_cast<uint64_t>(cli.seed);
     cfg.world.map.seed = static_cast<uint64_t>(cli.seed);
@@ -179,12 +183,22 @@ void RunFlyCommand(const FlyCli& cli) {
     for (auto& v : cfg.world.vehicles) v.camera.enabled = true;
   }
   // Everything is checked before anything is printed or written: the config, the
-  // airframes, the row, and the world itself (a start inside a box or out of bounds).
+  // airframes, the row, the world itself (a start inside a box or out of bounds, bodies
+  // overlapping at the start) and each drone's mission in it (goto targets in the bounds).
   cfg.Validate();
   CheckAirframes(cfg, cli, settings);
   CheckRowFitsClearArea(cfg, single, cli.drones);
-  { const world::World probe(cfg.world); }  // RunFly builds it again; building is cheap
+  {  // RunFly builds them again; building is cheap
+    world::World probe(cfg.world);
+    probe.CheckNoDroneOverlaps();
+    for (int i = 0; i < probe.num_drones(); ++i) {
+      const world::MissionRunner runner(cfg.mission, &probe, i);
+    }
+  }
   PrepareOutDir(cli.out, cli.force);
+  for (const std::string& w : world::FlyWarnings(cfg)) {
+    std::fprintf(stderr, "counterswarm: warning: %s\n", w.c_str());
+  }
 
   const std::string resolved = config::ToTomlString(cfg);
   io::RunDir run(cli.out, resolved, CommandLine());
@@ -250,13 +264,14 @@ void SetupFly(CLI::App& cmd) {
   AddForceFlag(cmd, &cli->force);
   cmd.add_option("--drones", cli->drones,
                  "fly N copies of the first vehicle in a row along y (fly.spacing_m apart)")
-      ->check(CLI::Range(1, 10000))
+      ->check(IntegerIn(1, 10000))
       ->default_str(fmt::format("the settings' vehicles ({})", d.vehicles.size()));
+  // The seed rule of every verb (perimeter train, train): a whole number in [0, INT64_MAX].
   cmd.add_option("--seed", cli->seed, "seed of the world and of the map (seed, map.seed)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(IntegerIn(0, INT64_MAX))
       ->default_str(fmt::format("the settings' seed ({})", d.seed));
   cmd.add_option("--threads", cli->threads, "threads stepping drones (results do not depend on it)")
-      ->check(CLI::Range(1, 256))
+      ->check(IntegerIn(1, 256))
       ->default_str(fmt::format("the settings' threads ({})", d.threads));
   cmd.add_flag("--camera", cli->camera,
                "enable every vehicle's camera: depth/segmentation PNGs into DIR/camera/");

@@ -232,7 +232,7 @@ RegisterCommand bench_cmd(
       cmd.add_option("--out", o->out, "output run directory (refused if it holds files, see "
                      "--force)")->required();
       AddForceFlag(cmd, &o->force);
-      cmd.add_option("--seed", o->seed, "base seed");
+      cmd.add_option("--seed", o->seed, "base seed")->check(IntegerIn(0, INT64_MAX));
       cmd.add_option("--threads", o->threads, "worker threads (0 = COUNTERSWARM_THREADS or all cores)");
       cmd.callback([o] { Bench(*o); });
     });
@@ -246,7 +246,7 @@ RegisterCommand run_cmd(
           ->default_str("the config's [radio] table");
       cmd.add_option("--agents", o->agents, "number of agents")
           ->default_str(fmt::format("the config's agents ({})", FormationConfig{}.agents));
-      cmd.add_option("--seed", o->seed, "trial seed");
+      cmd.add_option("--seed", o->seed, "trial seed")->check(IntegerIn(0, INT64_MAX));
       cmd.add_option("--out", o->out, "output run directory (refused if it holds files, see "
                      "--force)")->required();
       AddForceFlag(cmd, &o->force);

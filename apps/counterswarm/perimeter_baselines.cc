@@ -85,7 +85,8 @@ RegisterCommand reg("perimeter", "baselines",
   cmd.add_option("--attackers", o->attackers, "attackers (env.num_attackers)")
       ->default_str(fmt::format("the config's ({})", defaults.num_attackers));
   cmd.add_option("--episodes", o->episodes, "seeded episodes per baseline");
-  cmd.add_option("--seed", o->seed, "episode k resets from Rng(seed, k)");
+  cmd.add_option("--seed", o->seed, "episode k resets from Rng(seed, k)")
+      ->check(IntegerIn(0, INT64_MAX));
   cmd.add_option("--strategy", o->strategy,
                  "attacker strategy: straight | spread | swerve (env.attackers.strategy)")
       ->default_str(fmt::format("the config's ({})", defaults.attackers.strategy));

@@ -62,7 +62,8 @@ if(TARGET cs_world)
   set(fly_files --expect-file config.toml:file --expect-file meta.json:meta
                 --expect-file replays/flight.json:replay=fly)
   cs_cli_test(cli_fly_default --expect-output "^mission completed: all drones$"
-              --forbid-output "error" --out-dir ${runs}/fly-default ${fly_files}
+              --forbid-output "error" --forbid-output "warning" --out-dir ${runs}/fly-default
+              ${fly_files} --expect-no-file checkpoints
               -- fly --drones 2 --out ${runs}/fly-default)
   set_tests_properties(cli_fly_default PROPERTIES FIXTURES_SETUP fly_run)
   cs_cli_test(cli_fly_example_files --expect-output "^mission completed: all drones$"
@@ -71,6 +72,7 @@ if(TARGET cs_world)
               -- fly --settings ${CMAKE_SOURCE_DIR}/configs/fly-default.toml
                  --mission ${CMAKE_SOURCE_DIR}/configs/missions/square.toml --camera
                  --set fly.camera_every_s=10 --out ${runs}/fly-files)
+  set_tests_properties(cli_fly_example_files PROPERTIES FIXTURES_SETUP fly_files_run)
   cs_cli_test(cli_fly_survey --expect-output "^mission completed: all drones$"
               --out-dir ${runs}/fly-survey ${fly_files}
               -- fly --mission ${CMAKE_SOURCE_DIR}/configs/missions/survey.toml
@@ -81,6 +83,100 @@ if(TARGET cs_world)
   cs_cli_test(cli_fly_bad_threads ${bad} --expect-stderr "^counterswarm: error: .*--threads"
               --out-dir ${runs}/fly-bad-threads --expect-no-file "*"
               -- fly --threads 0 --out ${runs}/fly-bad-threads)
+  # Bad input is refused, never silently "fixed" (issue 10 section 4): exit status 2 and an
+  # error naming what was wrong, before anything is printed or written.
+  # Flags: --seed follows the seed rule of every verb (a whole number in [0, INT64_MAX],
+  # as perimeter train and train check it); a missing file, a directory as a file, a bad
+  # --drones / --threads exit 2 like every other user error.
+  cs_cli_test(cli_fly_bad_seed_negative ${bad}
+              --expect-stderr "^counterswarm: error: --seed: must be a whole number in \\[0, 9223372036854775807\\], got '-1'$"
+              --forbid-output "[0-9]{25}" --out-dir ${runs}/fly-bad-seed --expect-no-file "*"
+              -- fly --seed -1 --out ${runs}/fly-bad-seed)
+  cs_cli_test(cli_fly_bad_seed_huge ${bad}
+              --expect-stderr "^counterswarm: error: --seed: must be a whole number in \\[0, 9223372036854775807\\], got '99999999999999999999'$"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-bad-seed-huge --expect-no-file "*"
+              -- fly --seed 99999999999999999999 --out ${runs}/fly-bad-seed-huge)
+  cs_cli_test(cli_fly_bad_drones ${bad}
+              --expect-stderr "^counterswarm: error: --drones: must be a whole number in \\[1, 10000\\], got '-3'$"
+              --out-dir ${runs}/fly-bad-drones --expect-no-file "*"
+              -- fly --drones -3 --out ${runs}/fly-bad-drones)
+  cs_cli_test(cli_fly_missing_settings ${bad}
+              --expect-stderr "^counterswarm: error: --settings: .*no-such-settings\\.toml"
+              --out-dir ${runs}/fly-missing-settings --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/no-such-settings.toml
+                 --out ${runs}/fly-missing-settings)
+  cs_cli_test(cli_fly_settings_is_dir ${bad}
+              --expect-stderr "^counterswarm: error: --settings: .*directory"
+              --out-dir ${runs}/fly-settings-dir --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data --out ${runs}/fly-settings-dir)
+  # A mission file without steps (or an empty one) is an error naming the file, not the
+  # built-in square; so is a [mission] table without steps in a settings file.
+  cs_cli_test(cli_fly_mission_no_steps ${bad}
+              --expect-stderr "^counterswarm: error: .*mission-no-steps\\.toml: mission has no steps"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-mission-no-steps
+              --expect-no-file "*"
+              -- fly --mission ${CMAKE_CURRENT_SOURCE_DIR}/data/mission-no-steps.toml
+                 --out ${runs}/fly-mission-no-steps)
+  cs_cli_test(cli_fly_mission_empty_file ${bad}
+              --expect-stderr "^counterswarm: error: .*empty\\.toml: mission has no steps"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-mission-empty
+              --expect-no-file "*"
+              -- fly --mission ${CMAKE_CURRENT_SOURCE_DIR}/data/empty.toml
+                 --out ${runs}/fly-mission-empty)
+  cs_cli_test(cli_fly_settings_mission_no_steps ${bad}
+              --expect-stderr "^counterswarm: error: .*settings-mission-no-steps\\.toml:2: \\[mission\\] has no steps"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-settings-mission-no-steps
+              --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/settings-mission-no-steps.toml
+                 --out ${runs}/fly-settings-mission-no-steps)
+  # Values out of range: wind, gains, start heading, goto targets outside the bounds,
+  # vehicles whose bodies overlap at the start. Range errors in a file name FILE:LINE.
+  cs_cli_test(cli_fly_bad_wind ${bad}
+              --expect-stderr "^counterswarm: error: --set: physics\\.wind_mps entries must be within .*50 m/s, got \\[1000000, 0, 0\\]"
+              --out-dir ${runs}/fly-bad-wind --expect-no-file "*"
+              -- fly --set "physics.wind_mps=[1e6,0,0]" --out ${runs}/fly-bad-wind)
+  cs_cli_test(cli_fly_bad_gain ${bad}
+              --expect-stderr "^counterswarm: error: --set: control\\.rate\\.p entries must be in \\[0, 10\\], got \\[1000000000, 0\\.25, 0\\.25\\]"
+              --out-dir ${runs}/fly-bad-gain --expect-no-file "*"
+              -- fly --set "control.rate.p=[1e9,0.25,0.25]" --out ${runs}/fly-bad-gain)
+  cs_cli_test(cli_fly_bad_settings_range ${bad}
+              --expect-stderr "^counterswarm: error: .*bad-start-yaw\\.toml:4: vehicles\\[0\\]: .*start_yaw_deg must be in \\[-360, 360\\]"
+              --out-dir ${runs}/fly-bad-start-yaw --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-start-yaw.toml
+                 --out ${runs}/fly-bad-start-yaw)
+  cs_cli_test(cli_fly_goto_out_of_bounds ${bad}
+              --expect-stderr "^counterswarm: error: .*steps\\[1\\].*goto target .*outside the world bounds"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-goto-far --expect-no-file "*"
+              -- fly --mission ${CMAKE_CURRENT_SOURCE_DIR}/data/mission-goto-far.toml
+                 --out ${runs}/fly-goto-far)
+  cs_cli_test(cli_fly_goto_huge ${bad}
+              --expect-stderr "^counterswarm: error: .*mission-goto-huge\\.toml:6: mission step 1 \\(steps\\[1\\]\\): target_m"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-goto-huge --expect-no-file "*"
+              -- fly --mission ${CMAKE_CURRENT_SOURCE_DIR}/data/mission-goto-huge.toml
+                 --out ${runs}/fly-goto-huge)
+  cs_cli_test(cli_fly_overlapping_starts ${bad}
+              --expect-stderr "^counterswarm: error: vehicles 'a' and 'b' start .* apart: their collision spheres overlap"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-overlap --expect-no-file "*"
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/overlapping-starts.toml
+                 --out ${runs}/fly-overlap)
+  cs_cli_test(cli_fly_row_overlaps ${bad}
+              --expect-stderr "^counterswarm: error: vehicles 'drone0' and 'drone1' start 0\\.1 m apart"
+              --forbid-output "^counterswarm fly:" --out-dir ${runs}/fly-row-overlap --expect-no-file "*"
+              -- fly --drones 2 --set fly.spacing_m=0.1 --out ${runs}/fly-row-overlap)
+  # A camera above 1 Mpx per snapshot (a 4096 x 4096 one takes about 11 s each) is warned
+  # about before the flight; the default camera is not (cli_fly_example_files).
+  cs_cli_test(cli_fly_big_camera_warns
+              --expect-stderr "^counterswarm: warning: 1 camera\\(s\\) above 1000000 pixels per snapshot \\(vehicles\\[0\\] 'drone0': 1024 x 1000 px\\)"
+              --out-dir ${runs}/fly-big-camera --expect-file camera/*.png:png
+              -- fly --settings ${CMAKE_CURRENT_SOURCE_DIR}/data/big-camera.toml
+                 --out ${runs}/fly-big-camera)
+  # A reused --out (--force) keeps no file of the previous run (camera PNGs included), and
+  # a fly run writes no empty checkpoints/ folder.
+  cs_cli_test(cli_fly_out_force_clears_camera --expect-output "^mission completed: all drones$"
+              --out-dir ${runs}/fly-force-camera --copy-from ${runs}/fly-files
+              ${fly_files} --expect-no-file camera --expect-no-file checkpoints
+              -- fly --force --out ${runs}/fly-force-camera)
+  set_tests_properties(cli_fly_out_force_clears_camera PROPERTIES FIXTURES_REQUIRED fly_files_run)
   # --airframe picks every vehicle's airframe; an unknown one names where it was given and
   # lists the available ones, before anything is printed or written.
   cs_cli_test(cli_fly_airframe --expect-output "^counterswarm fly: 1 drone\\(s\\) \\(racer\\)"
@@ -172,6 +268,9 @@ if(TARGET cs_baselines)
   cs_cli_test(cli_perimeter_baselines_env_key --expect-output "^perimeter baselines: 3 v 10, strategy swerve"
               -- perimeter baselines --episodes 2 --baselines greedy --set env.num_defenders=3
                  --set env.attackers.strategy=swerve)
+  cs_cli_test(cli_perimeter_baselines_bad_seed ${bad}
+              --expect-stderr "^counterswarm: error: --seed: must be a whole number in \\[0, 9223372036854775807\\], got '99999999999999999999'$"
+              -- perimeter baselines --episodes 1 --seed 99999999999999999999)
   cs_cli_test(cli_perimeter_baselines_bad ${bad} --expect-stderr "^counterswarm: error: .*attackers"
               --out-dir ${runs}/perimeter-baselines-bad --expect-no-file "*"
               -- perimeter baselines --attackers 0 --replay ${runs}/perimeter-baselines-bad)
@@ -183,6 +282,10 @@ if(TARGET cs_env_formation)
               --expect-file meta.json:meta --expect-file replays/formation.json:replay=formation
               -- formation run --model disk:10 --agents 25 --seed 2 --out ${runs}/formation-run)
   set_tests_properties(cli_formation_run PROPERTIES FIXTURES_SETUP formation_run)
+  cs_cli_test(cli_formation_bad_seed ${bad}
+              --expect-stderr "^counterswarm: error: --seed: must be a whole number in \\[0, 9223372036854775807\\], got '-1'$"
+              --out-dir ${runs}/formation-bad-seed --expect-no-file "*"
+              -- formation run --seed -1 --out ${runs}/formation-bad-seed)
   cs_cli_test(cli_formation_bad_model ${bad} --expect-stderr "^counterswarm: error: .*nosuchradio"
               --out-dir ${runs}/formation-bad --expect-no-file "*"
               -- formation run --model nosuchradio --out ${runs}/formation-bad)

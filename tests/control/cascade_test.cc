@@ -292,6 +292,31 @@ TEST(Cascade, OtherAirframesFlyWithDefaultGains) {
   }
 }
 
+// Gains far outside their ranges are refused with the key and the value, not flown
+// (issue 10 section 4: control.rate.p = [1e9, ...] was accepted).
+TEST(Cascade, GainsOutOfRangeAreRefused) {
+  auto error = [](const std::string& text) {
+    try {
+      config::FromString<CascadeParams>(text);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error("[rate]\np = [1e9, 0.25, 0.25]\n").find("control.rate.p entries must be in [0, 10], got [1000000000, 0.25, 0.25]"),
+            std::string::npos);
+  EXPECT_NE(error("[rate]\nd = [0, 0, 11]\n").find("control.rate.d"), std::string::npos);
+  EXPECT_NE(error("[attitude]\np = [5, 5, 1e3]\n").find("control.attitude.p entries must be in [0, 100]"),
+            std::string::npos);
+  EXPECT_NE(error("[velocity]\nz_i = 1e9\n").find("control.velocity.z_i must be in [0, 100], got 1000000000"),
+            std::string::npos);
+  EXPECT_NE(error("[position]\nxy_p = 101\n").find("control.position.xy_p must be in (0, 100]"),
+            std::string::npos);
+  EXPECT_EQ(error("[rate]\np = [10, 0, 0]\n[attitude]\np = [100, 0, 0]\n[velocity]\nz_p = 100\n"
+                  "[position]\nz_p = 100\n"),
+            "");
+}
+
 TEST(Cascade, ParamsConfigAndModeNames) {
   const auto p = config::FromString<CascadeParams>(
       "takeoff_height_m = 5\n[rate]\np = [0.3, 0.3, 0.2]\n[position]\nmax_speed_mps = 8\n");

@@ -349,6 +349,11 @@ TEST(Dynamics, PhysicsParamsConfig) {
   EXPECT_THROW(config::FromString<PhysicsParams>("substeps = 3\n"), Error);
   EXPECT_THROW(config::FromString<PhysicsParams>("origin_altitude_m = 20000\n"), Error);
   EXPECT_THROW(config::FromString<PhysicsParams>("air_density_altitude = 1\n"), Error);
+  // Absurd wind is refused, not flown (1e6 m/s moved a drone 100 m per tick): each entry
+  // within +-50 m/s.
+  EXPECT_THROW(config::FromString<PhysicsParams>("wind_mps = [1e6, 0, 0]\n"), Error);
+  EXPECT_THROW(config::FromString<PhysicsParams>("wind_mps = [0, 0, -50.5]\n"), Error);
+  EXPECT_NO_THROW(config::FromString<PhysicsParams>("wind_mps = [50, -50, 0]\n"));
   const auto airsim = config::FromString<PhysicsParams>("origin_altitude_m = 122\nair_density_altitude = true\n");
   EXPECT_NEAR(airsim.DensityRatioAt(0), 0.98834, 1e-5);
   const std::string text = config::ToTomlString(PhysicsParams{});

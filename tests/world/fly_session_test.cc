@@ -106,6 +106,42 @@ TEST(FlySession, ConfigErrorsNameTheKey) {
   EXPECT_THROW(config::FromString<FlyConfig>("[mission]\nframe = \"sky\"\n"), Error);
 }
 
+// A [mission] table without steps is an error naming the file and line, not the built-in
+// square; range errors name FILE:LINE or --set (issue 10 section 4).
+TEST(FlySession, LoadFlyConfigRefusesAMissionWithoutSteps) {
+  counterswarm::testing::TempDir dir;
+  const auto path = dir.Write("s.toml", "seed = 3\n[mission]\nname = \"nothing\"\n");
+  const std::string e = testing::ErrorOf([&] { LoadFlyConfig(path); });
+  EXPECT_EQ(e.rfind(path.string() + ":2: [mission] has no steps", 0), 0u) << e;
+  // No [mission] at all: the built-in square.
+  const FlyConfig c = LoadFlyConfig(dir.Write("t.toml", "seed = 3\n"));
+  EXPECT_EQ(c.mission.steps.size(), Mission{}.steps.size());
+  const auto fast = dir.Write("u.toml", "[fly]\nmax_time_s = 1e9\n");
+  const std::string f = testing::ErrorOf([&] { LoadFlyConfig(fast); });
+  EXPECT_EQ(f.rfind(fast.string() + ":2: fly.max_time_s", 0), 0u) << f;
+  const std::string set = testing::ErrorOf([] { FlyConfigFromOverrides({"fly.max_time_s=-1"}); });
+  EXPECT_EQ(set.rfind("--set: fly.max_time_s", 0), 0u) << set;
+}
+
+// A camera above kCameraWarnPixels per snapshot is warned about (a 4096 x 4096 one takes
+// about 11 s per snapshot); the default camera is not.
+TEST(FlySession, BigCamerasAreWarnedAbout) {
+  FlyConfig cfg;
+  EXPECT_TRUE(FlyWarnings(cfg).empty());
+  cfg.world.vehicles[0].camera.enabled = true;
+  EXPECT_TRUE(FlyWarnings(cfg).empty()) << "128 x 96 px";
+  cfg.world.vehicles[0].camera.width = 4096;
+  cfg.world.vehicles[0].camera.height = 4096;
+  cfg.fly.camera_every_s = 5.0;
+  cfg.fly.max_time_s = 180.0;
+  const std::vector<std::string> w = FlyWarnings(cfg);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("vehicles[0] 'drone0': 4096 x 4096 px"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("about 10.9 s per snapshot round, up to 37 rounds"), std::string::npos) << w[0];
+  cfg.world.vehicles[0].camera.enabled = false;
+  EXPECT_TRUE(FlyWarnings(cfg).empty()) << "a disabled camera takes no snapshots";
+}
+
 TEST(FlySession, CommittedFlyDefaultMatchesTheBuiltInDefaults) {
   const FlyConfig file =
       config::FromFile<FlyConfig>(std::string(CS_SOURCE_DIR) + "/configs/fly-default.toml");

@@ -7,6 +7,7 @@
 #include "counterswarm/common/config.h"
 #include "counterswarm/physics/airframe.h"
 #include "counterswarm/world/maps.h"
+#include "support/error_of.h"
 
 namespace counterswarm::world {
 namespace {
@@ -142,6 +143,33 @@ action = "land"
   EXPECT_TRUE(r[0].finished());
   EXPECT_FALSE(r[0].completed());
   EXPECT_FALSE(r[0].outcomes()[2].succeeded);
+}
+
+// A goto target outside the world bounds could never be reached: refused when the runner
+// is made (counterswarm fly makes them before anything is written), not timed out.
+TEST(MissionRunner, GotoTargetOutsideTheBoundsIsRefused) {
+  MapConfig map;
+  map.name = "empty";  // bounds [-100, -100, -5]..[100, 100, 80] m
+  World w = GroundWorld({{0, 0, 0}}, BuildMap(map));
+  Mission m;
+  m.frame = "world";
+  m.steps.resize(2);
+  m.steps[0].action = "takeoff";
+  m.steps[1].action = "goto";
+  m.steps[1].target_m = {1e4, 0, 3};
+  const std::string e = testing::ErrorOf([&] { MissionRunner r(m, &w, 0); });
+  EXPECT_NE(e.find("mission step 1 (steps[1]): goto target (10000, 0, 3) m of drone 'drone0' lies "
+                   "outside the world bounds"), std::string::npos) << e;
+  m.steps[1].target_m = {50, 0, 90};  // above bounds_max z = 80
+  EXPECT_NE(testing::ErrorOf([&] { MissionRunner r(m, &w, 0); }).find("outside the world bounds"),
+            std::string::npos);
+  m.steps[1].target_m = {50, -50, 30};
+  EXPECT_EQ(testing::ErrorOf([&] { MissionRunner r(m, &w, 0); }), "");
+  // Frame "start": the target is an offset from the drone's start.
+  w.PlaceDrone(0, Eigen::Vector3d(60, 0, 0), 0.0, /*airborne=*/false);
+  m.frame = "start";
+  EXPECT_NE(testing::ErrorOf([&] { MissionRunner r(m, &w, 0); }).find("goto target (110, -50, "),
+            std::string::npos);
 }
 
 }  // namespace

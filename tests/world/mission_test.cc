@@ -4,6 +4,7 @@
 
 #include "counterswarm/common/config.h"
 #include "support/error_of.h"
+#include "support/temp_dir.h"
 
 namespace counterswarm::world {
 namespace {
@@ -58,6 +59,36 @@ TEST(Mission, BadScriptsNameStepKeyAndLine) {
   EXPECT_NE(type.find(":3"), std::string::npos) << type;
   EXPECT_NE(ErrorOf("frame = \"moon\"\n").find("frame"), std::string::npos);
   EXPECT_NE(ErrorOf("steps = []\n").find("no steps"), std::string::npos);
+}
+
+// A mission file that lists no steps (an empty file included) is an error naming the file,
+// never the built-in square in its place (issue 10 section 4).
+TEST(Mission, FileWithoutStepsIsAnErrorNamingIt) {
+  counterswarm::testing::TempDir dir;
+  const auto named = dir.Write("named.toml", "name = \"nothing\"\nframe = \"world\"\n");
+  const std::string e = testing::ErrorOf([&] { LoadMission(named); });
+  EXPECT_EQ(e.rfind(named.string() + ": mission has no steps", 0), 0u) << e;
+  const auto empty = dir.Write("empty.toml", "");
+  const std::string e2 = testing::ErrorOf([&] { LoadMission(empty); });
+  EXPECT_EQ(e2.rfind(empty.string() + ": mission has no steps", 0), 0u) << e2;
+  const Mission square = LoadMission(std::string(CS_SOURCE_DIR) + "/configs/missions/square.toml");
+  const Mission def;
+  EXPECT_EQ(config::ToTomlString(square), config::ToTomlString(def));
+}
+
+// Range errors of a mission file name FILE:LINE; absurd targets and headings are refused.
+TEST(Mission, RangeErrorsNameTheLine) {
+  counterswarm::testing::TempDir dir;
+  const auto far = dir.Write(
+      "far.toml", "[[steps]]\naction = \"takeoff\"\n[[steps]]\naction = \"goto\"\ntarget_m = [1e300, 0.0, 3.0]\n");
+  const std::string e = testing::ErrorOf([&] { LoadMission(far); });
+  EXPECT_EQ(e.rfind(far.string() + ":5: mission step 1 (steps[1]): target_m entries must be finite "
+                                   "and within", 0), 0u) << e;
+  EXPECT_NE(ErrorOf("[[steps]]\naction = \"goto\"\ntarget_m = [1e6, 0.0, 3.0]\n").find("target_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[[steps]]\naction = \"yaw\"\nyaw_deg = 1e300\n").find("yaw_deg must be in [-360, 360]"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("[[steps]]\naction = \"yaw\"\nyaw_deg = -360.0\n"), "");
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
+#include "counterswarm/world/fly_session.h"
 #include "counterswarm/world/world.h"
 #include "support/error_of.h"
 #include "support/temp_dir.h"
@@ -199,6 +200,60 @@ TEST(Settings, OutOfRangeValuesAreErrorsNamingTheKey) {
   const std::string airframe = ErrorOf([&] { World w(s); });
   EXPECT_NE(airframe.find("blimp"), std::string::npos) << airframe;
   EXPECT_NE(airframe.find("generic_quad"), std::string::npos) << airframe;
+}
+
+// Range errors name the file and line of the key (as unknown keys and wrong types do), or
+// --set when an override gave the value; absurd values are refused (issue 10 section 4).
+TEST(Settings, RangeErrorsNameFileLineAndKey) {
+  counterswarm::testing::TempDir dir;
+  const auto wind = Write(dir, "seed = 1\n[physics]\nwind_mps = [1e6, 0.0, 0.0]\n");
+  const std::string w = LoadError(wind);
+  EXPECT_NE(w.find(wind.string() + ":3: physics.wind_mps entries must be within"), std::string::npos) << w;
+  const std::string gain = LoadError(Write(dir, "[control.rate]\np = [1e9, 0.25, 0.25]\n"));
+  EXPECT_NE(gain.find("settings.toml:2: control.rate.p entries must be in [0, 10]"), std::string::npos)
+      << gain;
+  const std::string yaw = LoadError(Write(
+      dir, "[[vehicles]]\nname = \"a\"\n[[vehicles]]\nname = \"b\"\nstart_m = [3.0, 0.0, 0.0]\n"
+           "start_yaw_deg = 1e300\n"));
+  EXPECT_NE(yaw.find("settings.toml:6: vehicles[1]: vehicle 'b': start_yaw_deg must be in [-360, 360]"),
+            std::string::npos) << yaw;
+  const std::string threads = LoadError(Write(dir, "seed = 2\nthreads = 0\n"));
+  EXPECT_NE(threads.find("settings.toml:2: threads"), std::string::npos) << threads;
+  const std::string camera =
+      LoadError(Write(dir, "[[vehicles]]\n[vehicles.camera]\nenabled = true\nfov_deg = 0.0\n"));
+  EXPECT_NE(camera.find("settings.toml:4: vehicles[0]: camera.fov_deg"), std::string::npos) << camera;
+  // The value came from an override, not from the file: --set is named, not a line.
+  const std::string set = ErrorOf(
+      [&] { LoadWorldSettings(Write(dir, "seed = 1\n"), {"control.velocity.z_p=1e9"}); });
+  EXPECT_EQ(set.rfind("--set: control.velocity.z_p must be in [0, 100]", 0), 0u) << set;
+  // Gains and wind within their ranges load.
+  EXPECT_EQ(LoadError(Write(dir, "[physics]\nwind_mps = [50.0, -50.0, 0.0]\n[control.rate]\np = [10.0, 0.0, 1.0]\n")),
+            "");
+}
+
+// Bodies overlapping at the start would "crash" at t = 0: refused (by counterswarm fly and
+// RunFly, through World::CheckNoDroneOverlaps), naming both vehicles.
+TEST(Settings, OverlappingStartsAreRefused) {
+  WorldSettings s;
+  s.map.name = "empty";
+  s.vehicles.push_back(VehicleSettings{});
+  s.vehicles[1].name = "b";
+  const std::string e = ErrorOf([&] { World(s).CheckNoDroneOverlaps(); });
+  EXPECT_NE(e.find("vehicles 'drone0' and 'b' start 0 m apart: their collision spheres overlap"),
+            std::string::npos) << e;
+  s.vehicles[1].start_m = {3.0, 0.0, 0.0};
+  EXPECT_EQ(ErrorOf([&] { World(s).CheckNoDroneOverlaps(); }), "");
+  s.vehicles[1].start_m = {0.0, 0.0, 0.0};
+  s.drone_collisions = false;  // without drone collisions they pass through each other
+  EXPECT_EQ(ErrorOf([&] { World(s).CheckNoDroneOverlaps(); }), "");
+  // RunFly refuses them before it writes anything.
+  FlyConfig cfg;
+  cfg.world = s;
+  cfg.world.drone_collisions = true;
+  counterswarm::testing::TempDir dir;
+  EXPECT_NE(ErrorOf([&] { RunFly(cfg, dir.path() / "run"); }).find("collision spheres overlap"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "run"));
 }
 
 }  // namespace

@@ -123,6 +123,37 @@ TEST(World, DroneCommandedIntoABoxReportsACrash) {
   EXPECT_FALSE(w.Sense(0).crashed);
 }
 
+// A box touch below the crash speed is no crash, but it is recorded: one contact event per
+// contact onset, so a drone pinned against a box for 30 s leaves one (issue 10 section 4).
+TEST(World, GentleBoxTouchIsAContactEventOncePerOnset) {
+  physics::Scene scene = EmptyScene();
+  physics::Box box;
+  box.min_W = {8, -5, 0};
+  box.max_W = {10, 5, 10};
+  scene.boxes.push_back(box);
+  World w = HoverWorld(scene, {{6, 0, 3}});
+  w.SetVelocityHeadless(0, {1.0, 0, 0}, 0.0);  // into the box at 1 m/s, and keep pushing
+  int contacts = 0, crashes = 0;
+  WorldEvent first;
+  for (int t = 0; t < 1500; ++t) {  // 30 s
+    w.Step(1);
+    for (const auto& e : w.events()) {
+      if (e.kind == WorldEvent::Kind::kContact && contacts++ == 0) first = e;
+      crashes += e.kind == WorldEvent::Kind::kCrash;
+    }
+  }
+  EXPECT_EQ(crashes, 0);
+  ASSERT_GE(contacts, 1) << "no contact reported; x = " << w.state(0).p_WB.x();
+  EXPECT_LE(contacts, 3) << "once per contact onset, not once per tick";
+  EXPECT_EQ(first.drone, 0);
+  EXPECT_EQ(first.box_index, 0);
+  EXPECT_EQ(first.other_drone, -1);
+  EXPECT_LT(first.impact_speed_mps, w.physics().crash_speed_mps);
+  EXPECT_FALSE(w.Sense(0).crashed);
+  EXPECT_GT(w.state(0).p_WB.x(), 7.0) << "pinned against the box";
+  EXPECT_STREQ(EventKindName(WorldEvent::Kind::kContact), "contact");
+}
+
 TEST(World, SetDroneStateTeleportsIntoAGivenStateAndClearsTheCrash) {
   World w = HoverWorld(EmptyScene(), {{0, 0, 3}});
   w.SetMotors(0, 0, 0, 0, 0);

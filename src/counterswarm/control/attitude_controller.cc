@@ -7,7 +7,9 @@
 namespace counterswarm::control {
 
 void AttitudeControllerParams::Validate() const {
-  ThrowUnless(p.allFinite() && (p.array() >= 0).all(), "control.attitude.p must be >= 0");
+  ThrowUnless(p.allFinite() && (p.array() >= 0).all() && (p.array() <= 100).all(),
+              "control.attitude.p entries must be in [0, 100], got [{}, {}, {}]", p.x(), p.y(),
+              p.z());
   ThrowUnless(std::isfinite(max_tilt_rad) && max_tilt_rad > 0 && max_tilt_rad < 1.5,
               "control.attitude.max_tilt_rad must be in (0, 1.5) rad, got {}", max_tilt_rad);
 }

@@ -5,8 +5,10 @@
 namespace counterswarm::control {
 
 void PositionControllerParams::Validate() const {
-  ThrowUnless(std::isfinite(xy_p) && xy_p > 0, "control.position.xy_p must be > 0, got {}", xy_p);
-  ThrowUnless(std::isfinite(z_p) && z_p > 0, "control.position.z_p must be > 0, got {}", z_p);
+  ThrowUnless(std::isfinite(xy_p) && xy_p > 0 && xy_p <= 100,
+              "control.position.xy_p must be in (0, 100], got {}", xy_p);
+  ThrowUnless(std::isfinite(z_p) && z_p > 0 && z_p <= 100,
+              "control.position.z_p must be in (0, 100], got {}", z_p);
   ThrowUnless(std::isfinite(max_speed_mps) && max_speed_mps > 0,
               "control.position.max_speed_mps must be > 0 m/s, got {}", max_speed_mps);
 }

@@ -5,9 +5,16 @@
 namespace counterswarm::control {
 
 void RateControllerParams::Validate() const {
-  ThrowUnless(p.allFinite() && (p.array() >= 0).all(), "control.rate.p must be >= 0");
-  ThrowUnless(i.allFinite() && (i.array() >= 0).all(), "control.rate.i must be >= 0");
-  ThrowUnless(d.allFinite() && (d.array() >= 0).all(), "control.rate.d must be >= 0");
+  // Gains far above the defaults (0.25, 0, 0) only saturate the mixer or blow up the state:
+  // each entry must lie in [0, 10] (docs/control.md).
+  auto check = [](const char* key, const Eigen::Vector3d& g) {
+    ThrowUnless(g.allFinite() && (g.array() >= 0).all() && (g.array() <= 10).all(),
+                "control.rate.{} entries must be in [0, 10], got [{}, {}, {}]", key, g.x(), g.y(),
+                g.z());
+  };
+  check("p", p);
+  check("i", i);
+  check("d", d);
   ThrowUnless(std::isfinite(max_rate_radps) && max_rate_radps > 0,
               "control.rate.max_rate_radps must be > 0 rad/s, got {}", max_rate_radps);
   ThrowUnless(std::isfinite(max_output) && max_output > 0 && max_output <= 1,

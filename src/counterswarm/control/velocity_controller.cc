@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 
 namespace counterswarm::control {
 
 void VelocityControllerParams::Validate() const {
-  for (double g : {xy_p, xy_i, z_p, z_i, max_integral}) {
-    ThrowUnless(std::isfinite(g) && g >= 0,
-                "control.velocity gains (xy_p, xy_i, z_p, z_i, max_integral) must be >= 0, got {}", g);
+  const std::pair<const char*, double> gains[] = {
+      {"xy_p", xy_p}, {"xy_i", xy_i}, {"z_p", z_p}, {"z_i", z_i}, {"max_integral", max_integral}};
+  for (const auto& [key, g] : gains) {
+    ThrowUnless(std::isfinite(g) && g >= 0 && g <= 100,
+                "control.velocity.{} must be in [0, 100], got {}", key, g);
   }
   ThrowUnless(min_throttle >= 0 && min_throttle < max_throttle && max_throttle <= 1,
               "control.velocity needs 0 <= min_throttle < max_throttle <= 1, got {} and {}",

@@ -23,12 +23,19 @@ Integrator ParseIntegrator(const std::string& name) {
   throw Error(fmt::format("physics.integrator must be 'semi_implicit_euler' or 'rk4', got '{}'", name));
 }
 
+namespace {
+constexpr double kMaxWindMps = 50.0;  // m/s, per component (docs/physics.md)
+}  // namespace
+
 void PhysicsParams::Validate() const {
   ThrowUnless(std::isfinite(substep_s) && substep_s > 0 && substep_s <= 0.05,
               "physics.substep_s must be in (0, 0.05] s, got {}", substep_s);
   ThrowUnless(substeps_per_tick >= 1 && substeps_per_tick <= 10000,
               "physics.substeps_per_tick must be in [1, 10000], got {}", substeps_per_tick);
-  ThrowUnless(wind_W.allFinite(), "physics.wind_mps must be finite");
+  // A quadrotor cannot fly in more than a gale; 1e6 m/s would move it 100 m per tick.
+  ThrowUnless(wind_W.allFinite() && (wind_W.array().abs() <= kMaxWindMps).all(),
+              "physics.wind_mps entries must be within ±{} m/s, got [{}, {}, {}]", kMaxWindMps,
+              wind_W.x(), wind_W.y(), wind_W.z());
   ThrowUnless(std::isfinite(origin_altitude_m) && origin_altitude_m >= -1000 && origin_altitude_m <= 10000,
               "physics.origin_altitude_m must be in [-1000, 10000] m, got {}", origin_altitude_m);
   ThrowUnless(std::isfinite(crash_speed_mps) && crash_speed_mps > 0,

@@ -7,6 +7,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/thread_pool.h"
 #include "counterswarm/io/replay.h"
+#include "counterswarm/world/config_file.h"
 #include "counterswarm/world/mission_runner.h"
 #include "counterswarm/world/world.h"
 
@@ -26,6 +27,54 @@ void FlyConfig::Validate() const {
   fly.Validate();
   mission.Validate();
   ThrowUnless(!world.vehicles.empty(), "the settings list no vehicles ([[vehicles]])");
+}
+
+FlyConfig LoadFlyConfig(const std::filesystem::path& path,
+                        const std::vector<std::string>& overrides) {
+  toml::table t = config::ParseTomlFile(path);
+  if (const toml::table* m = t["mission"].as_table(); m != nullptr && !m->contains("steps")) {
+    throw Error(fmt::format("{}[mission] has no steps (no [[mission.steps]] tables); leave "
+                            "[mission] out to fly the built-in square "
+                            "(configs/missions/square.toml)",
+                            config::Where(path.string(), m)));
+  }
+  for (const auto& o : overrides) config::ApplyOverride(&t, o);
+  return FromTableLocated<FlyConfig>(t, path.string());
+}
+
+FlyConfig FlyConfigFromOverrides(const std::vector<std::string>& overrides) {
+  toml::table t;
+  for (const auto& o : overrides) config::ApplyOverride(&t, o);
+  return FromTableLocated<FlyConfig>(t, "--set");
+}
+
+std::vector<std::string> FlyWarnings(const FlyConfig& config) {
+  constexpr double kSecondsPerPixel = 0.65e-6;  // docs/world.md "Camera"
+  std::vector<std::string> warnings;
+  int big = 0, first = -1;
+  int64_t pixels = 0;  // of all enabled cameras, per snapshot round
+  for (size_t i = 0; i < config.world.vehicles.size(); ++i) {
+    const CameraConfig& cam = config.world.vehicles[i].camera;
+    if (!cam.enabled) continue;
+    const int64_t px = int64_t{cam.width} * cam.height;
+    pixels += px;
+    if (px > kCameraWarnPixels && big++ == 0) first = static_cast<int>(i);
+  }
+  if (big == 0) return warnings;
+  const CameraConfig& cam = config.world.vehicles[first].camera;
+  // Snapshots every camera_every_s until max_time_s, plus one at the end (at most).
+  const int64_t rounds =
+      config.fly.camera_every_s > 0
+          ? static_cast<int64_t>(config.fly.max_time_s / config.fly.camera_every_s) + 1
+          : 1;
+  warnings.push_back(fmt::format(
+      "{} camera(s) above {} pixels per snapshot (vehicles[{}] '{}': {} x {} px): rendering "
+      "takes about {:.1f} s per snapshot round, up to {} rounds (fly.camera_every_s = {}, "
+      "fly.max_time_s = {}); lower [vehicles.camera] width/height or raise fly.camera_every_s",
+      big, kCameraWarnPixels, first, config.world.vehicles[first].name, cam.width, cam.height,
+      static_cast<double>(pixels) * kSecondsPerPixel, rounds, config.fly.camera_every_s,
+      config.fly.max_time_s));
+  return warnings;
 }
 
 void MakeDroneRow(WorldSettings* settings, int n, double spacing_m) {
@@ -87,7 +136,7 @@ namespace {
 nlohmann::json EventJson(const WorldEvent& e, const World& world) {
   nlohmann::json j = {{"type", EventKindName(e.kind)}, {"agent", e.drone}, {"t", e.time_s}};
   if (e.kind != WorldEvent::Kind::kLanded) j["impact_speed"] = e.impact_speed_mps;
-  if (e.kind == WorldEvent::Kind::kCrash) {
+  if (e.kind == WorldEvent::Kind::kCrash || e.kind == WorldEvent::Kind::kContact) {
     j["with"] = e.other_drone >= 0 ? "drone" : (e.box_index >= 0 ? "box" : "ground");
     if (e.box_index >= 0) j["box"] = e.box_index;
     if (e.other_drone >= 0) j["other"] = e.other_drone;
@@ -148,6 +197,7 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
   config.Validate();
   ThreadPool pool(config.world.threads);
   World world(config.world, &pool);
+  world.CheckNoDroneOverlaps();  // bodies overlapping at the start: a settings error
   const int n = world.num_drones();
 
   std::vector<MissionRunner> runners;
@@ -204,7 +254,9 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
     world.Step(1);
     for (const WorldEvent& e : world.events()) {
       pending_events.push_back(EventJson(e, world));
-      if (e.kind != WorldEvent::Kind::kLanded) ++result.drones[e.drone].crashes;
+      if (e.kind == WorldEvent::Kind::kCrash || e.kind == WorldEvent::Kind::kOutOfBounds) {
+        ++result.drones[e.drone].crashes;
+      }
     }
     for (int i = 0; i < n; ++i) {
       const physics::QuadrotorState& x = world.state(i);

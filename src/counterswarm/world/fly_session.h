@@ -10,6 +10,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -55,6 +56,24 @@ struct FlyConfig {
   void Validate() const;
 };
 
+/// Loads a fly config (settings keys, [fly], [mission]) from a file with "key=value"
+/// overrides on top: strict, errors name FILE:LINE and the key (world/config_file.h). A
+/// [mission] table without steps is an error (leave [mission] out for the built-in square).
+FlyConfig LoadFlyConfig(const std::filesystem::path& path,
+                        const std::vector<std::string>& overrides = {});
+/// The same from overrides alone (no file): errors name "--set".
+FlyConfig FlyConfigFromOverrides(const std::vector<std::string>& overrides);
+
+/// Camera snapshots above this many pixels (1024 x 977) draw a warning from FlyWarnings:
+/// ray casting costs about 0.65 us per pixel with the default map, so a 4096 x 4096
+/// snapshot takes about 11 s (docs/world.md "Camera").
+inline constexpr int64_t kCameraWarnPixels = 1'000'000;
+
+/// Warnings about a valid but costly config, for `counterswarm fly` to print before it
+/// flies: every enabled camera above kCameraWarnPixels, with the estimated time per
+/// snapshot and the number of snapshots. Empty when there is nothing to say.
+std::vector<std::string> FlyWarnings(const FlyConfig& config);
+
 /// Replaces the vehicles by `n` copies of the first one (airframe, camera) in a row along y
 /// centred on its start position, `spacing_m` apart, named drone0..drone{n-1}.
 void MakeDroneRow(WorldSettings* settings, int n, double spacing_m);
@@ -84,7 +103,8 @@ struct FlyResult {
   nlohmann::json ToJson() const;
 };
 
-/// Runs the session; writes `out_dir`/replays/flight.json and, for camera-enabled vehicles,
+/// Runs the session (after checking that no two vehicles' bodies overlap at their starts,
+/// World::CheckNoDroneOverlaps); writes `out_dir`/replays/flight.json and, for camera-enabled vehicles,
 /// `out_dir`/camera/<name>_t<seconds>_{depth,segmentation,depth_preview,segmentation_preview}.png.
 /// `resolved_config` is stored in the replay header. Throws Error on bad config.
 FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,

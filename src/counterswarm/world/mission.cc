@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/world/config_file.h"
 
 namespace counterswarm::world {
 
@@ -11,7 +12,13 @@ void MissionStep::Validate() const {
                   action == "hover" || action == "yaw" || action == "land",
               "action must be one of takeoff, goto, velocity, hover, yaw, land; got \"{}\"",
               action);
-  for (double x : target_m) ThrowUnless(std::isfinite(x), "target_m must be finite");
+  // The world bounds are checked when the mission runs in a world (MissionRunner); this
+  // limit also holds where the bounds are off.
+  for (double x : target_m) {
+    ThrowUnless(std::isfinite(x) && std::abs(x) <= 1e5,
+                "target_m entries must be finite and within ±100000 m, got [{}, {}, {}]",
+                target_m[0], target_m[1], target_m[2]);
+  }
   for (double x : velocity_mps) {
     ThrowUnless(std::isfinite(x) && std::abs(x) <= 50.0,
                 "velocity_mps entries must be finite and within +-50 m/s, got {}", x);
@@ -20,7 +27,8 @@ void MissionStep::Validate() const {
               "altitude_m must be in (0, 500) m, got {}", altitude_m);
   ThrowUnless(speed_mps > 0 && speed_mps <= 50, "speed_mps must be in (0, 50] m/s, got {}",
               speed_mps);
-  ThrowUnless(std::isfinite(yaw_deg), "yaw_deg must be finite, got {}", yaw_deg);
+  ThrowUnless(std::isfinite(yaw_deg) && std::abs(yaw_deg) <= 360,
+              "yaw_deg must be in [-360, 360] deg, got {}", yaw_deg);
   ThrowUnless(duration_s >= 0 && duration_s < 3600, "duration_s must be in [0, 3600) s, got {}",
               duration_s);
   ThrowUnless(tolerance_m > 0, "tolerance_m must be > 0, got {}", tolerance_m);
@@ -41,6 +49,15 @@ void Mission::Validate() const {
                   "]): " + e.what());
     }
   }
+}
+
+Mission LoadMission(const std::filesystem::path& path) {
+  const toml::table t = config::ParseTomlFile(path);
+  ThrowUnless(t.contains("steps"),
+              "{}: mission has no steps (no [[steps]] tables); the built-in square "
+              "(configs/missions/square.toml) is flown only when no mission is given",
+              path.string());
+  return FromTableLocated<Mission>(t, path.string());
 }
 
 std::vector<MissionStep> Mission::DefaultSquareSteps() {

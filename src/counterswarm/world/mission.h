@@ -19,6 +19,7 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -82,5 +83,10 @@ struct Mission {
   /// square with a headless velocity leg, a yaw turn and hovers, return and land.
   static std::vector<MissionStep> DefaultSquareSteps();
 };
+
+/// Loads a mission file (strict, range errors naming FILE:LINE). A file without `steps`
+/// (an empty file included) is an error naming the file: the built-in square is flown only
+/// when no mission is given, never in place of a mission that lists nothing.
+Mission LoadMission(const std::filesystem::path& path);
 
 }  // namespace counterswarm::world

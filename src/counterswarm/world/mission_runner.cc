@@ -16,6 +16,24 @@ MissionRunner::MissionRunner(const Mission& mission, World* world, int drone)
   mission_.Validate();
   CS_DEMAND(world_ != nullptr, "MissionRunner needs a world");
   start_p_W_ = world_->state(drone_).p_WB;  // also range-checks the drone id
+  // A goto target outside the world bounds can never be reached: refuse it now rather than
+  // fly the step into its timeout (or out of the bounds).
+  const physics::Scene& scene = world_->scene();
+  for (size_t i = 0; i < mission_.steps.size(); ++i) {
+    const MissionStep& s = mission_.steps[i];
+    if (s.action != "goto") continue;
+    const Eigen::Vector3d t = Target(s);
+    for (int a = 0; a < 3; ++a) {
+      const bool off = scene.bounds_min_W[a] == scene.bounds_max_W[a];
+      ThrowUnless(off || (t[a] >= scene.bounds_min_W[a] && t[a] <= scene.bounds_max_W[a]),
+                  "mission step {} (steps[{}]): goto target ({}, {}, {}) m of drone '{}' lies "
+                  "outside the world bounds [{}, {}, {}]..[{}, {}, {}] m (map.bounds_min_m, "
+                  "map.bounds_max_m) and could never be reached",
+                  i, i, t.x(), t.y(), t.z(), world_->name(drone_), scene.bounds_min_W.x(),
+                  scene.bounds_min_W.y(), scene.bounds_min_W.z(), scene.bounds_max_W.x(),
+                  scene.bounds_max_W.y(), scene.bounds_max_W.z());
+    }
+  }
 }
 
 Eigen::Vector3d MissionRunner::Target(const MissionStep& step) const {

@@ -26,6 +26,7 @@ class MissionRunner {
  public:
   /// Runs `mission` on drone `drone` of `world` (both borrowed; the mission is copied).
   /// Targets of frame "start" are offsets from the drone's position at construction.
+  /// Throws Error for an invalid mission and for a goto target outside the world bounds.
   MissionRunner(const Mission& mission, World* world, int drone);
 
   /// Call once before every World::Step(1): advances through finished steps and issues the

@@ -4,6 +4,7 @@
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
+#include "counterswarm/world/config_file.h"
 
 namespace counterswarm::world {
 
@@ -13,7 +14,9 @@ void VehicleSettings::Validate() const {
   for (double x : start_m) {
     ThrowUnless(std::isfinite(x), "vehicle '{}': start_m must be finite numbers", name);
   }
-  ThrowUnless(std::isfinite(start_yaw_deg), "vehicle '{}': start_yaw_deg must be finite", name);
+  ThrowUnless(std::isfinite(start_yaw_deg) && std::abs(start_yaw_deg) <= 360,
+              "vehicle '{}': start_yaw_deg must be in [-360, 360] deg, got {}", name,
+              start_yaw_deg);
   camera.Validate();
 }
 
@@ -34,7 +37,7 @@ void WorldSettings::Validate() const {
 
 WorldSettings LoadWorldSettings(const std::filesystem::path& path,
                                 const std::vector<std::string>& overrides) {
-  return config::FromFile<WorldSettings>(path, overrides);
+  return LoadConfigFile<WorldSettings>(path, overrides);
 }
 
 }  // namespace counterswarm::world

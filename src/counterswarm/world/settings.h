@@ -76,7 +76,7 @@ struct WorldSettings {
 };
 
 /// Loads settings from a TOML file with "key=value" overrides on top (strict; throws Error
-/// naming file, key and line).
+/// naming file, key and line, range errors of Validate() included: world/config_file.h).
 WorldSettings LoadWorldSettings(const std::filesystem::path& path,
                                 const std::vector<std::string>& overrides = {});
 

@@ -17,6 +17,7 @@ const char* EventKindName(WorldEvent::Kind kind) {
     case WorldEvent::Kind::kCrash: return "crash";
     case WorldEvent::Kind::kOutOfBounds: return "out_of_bounds";
     case WorldEvent::Kind::kLanded: return "landed";
+    case WorldEvent::Kind::kContact: return "contact";
   }
   return "unknown";
 }
@@ -65,6 +66,40 @@ World::World(const WorldSettings& settings, ThreadPool* pool)
   }
 }
 
+void World::CheckNoDroneOverlaps() {
+  // The first pair in id order is named; the grid keeps this O(N).
+  const int n = num_drones();
+  if (!drone_collisions_ || n < 2) return;
+  double r_max = 0;
+  for (int i = 0; i < n; ++i) {
+    overlap_xy_[2 * i] = states_[i].p_WB.x();
+    overlap_xy_[2 * i + 1] = states_[i].p_WB.y();
+    overlap_finite_[i] = states_[i].p_WB.allFinite() ? 1 : 0;
+    r_max = std::max(r_max, airframes_[i].collision_radius_m);
+  }
+  if (!(r_max > 0)) return;
+  overlap_grid_.Reserve(n, 2 * r_max);
+  overlap_grid_.Build(&overlap_xy_[0], &overlap_xy_[1], overlap_finite_.data(), n, /*stride=*/2);
+  for (int i = 0; i < n; ++i) {
+    if (!overlap_finite_[i]) continue;
+    const Eigen::Vector3d& pi = states_[i].p_WB;
+    const double ri = airframes_[i].collision_radius_m;
+    int first = -1;
+    overlap_grid_.ForEachCandidate(pi.x(), pi.y(), ri + r_max, [&](int j, double, double) {
+      if (j <= i || (first >= 0 && j > first)) return;
+      const double r = ri + airframes_[j].collision_radius_m;
+      if ((pi - states_[j].p_WB).squaredNorm() < r * r) first = j;
+    });
+    if (first < 0) continue;
+    throw Error(fmt::format(
+        "vehicles '{}' and '{}' start {:.3g} m apart: their collision spheres overlap (radii "
+        "{:.3g} + {:.3g} m), so they would crash into each other at t = 0; move them apart "
+        "(with --drones: a larger fly.spacing_m)",
+        names_[i], names_[first], (pi - states_[first].p_WB).norm(), ri,
+        airframes_[first].collision_radius_m));
+  }
+}
+
 int World::AddDrone(const physics::QuadrotorParams& airframe,
                     const control::CascadeParams& cascade, const physics::QuadrotorState& state,
                     std::string name) {
@@ -78,6 +113,7 @@ int World::AddDrone(const physics::QuadrotorParams& airframe,
   commands_.push_back(control::Command::Hover());
   seqs_.push_back(0);
   touching_.push_back(0);
+  box_touching_.push_back(0);
   collisions_.emplace_back();
   names_.push_back(name.empty() ? "drone" + std::to_string(id) : std::move(name));
   tick_events_.resize(states_.size());
@@ -146,6 +182,15 @@ void World::Step(int ticks) {
         e.impact_speed_mps = ce.impact_speed_mps;
         events_.push_back(e);
       }
+      // A gentle box touch is no crash but is recorded, once per contact onset.
+      const bool box_touch = ce.kind == physics::ContactEvent::Kind::kBoxTouch;
+      if (box_touch && !box_touching_[i]) {
+        e.kind = WorldEvent::Kind::kContact;
+        e.impact_speed_mps = ce.impact_speed_mps;
+        e.box_index = ce.box_index;
+        events_.push_back(e);
+      }
+      box_touching_[i] = box_touch ? 1 : 0;
       if (states_[i].landed && !was_landed_[i]) {
         e.kind = WorldEvent::Kind::kLanded;
         e.impact_speed_mps = 0.0;
@@ -315,6 +360,7 @@ void World::PlaceDrone(int drone, const Eigen::Vector3d& p_W, double yaw_rad, bo
   commands_[drone] = control::Command::Hover();
   commands_[drone].seq = ++seqs_[drone];
   touching_[drone] = 0;
+  box_touching_[drone] = 0;
   collisions_[drone] = CollisionInfo{};
 }
 
@@ -337,6 +383,7 @@ void World::SetDroneState(int drone, const physics::QuadrotorState& state) {
   commands_[drone] = control::Command::Hover();
   commands_[drone].seq = ++seqs_[drone];
   touching_[drone] = 0;
+  box_touching_[drone] = 0;
   collisions_[drone] = CollisionInfo{};
 }
 
@@ -397,14 +444,14 @@ void World::SpawnInRegions(std::span<const SpawnRegion> regions, double min_sepa
 
 WorldSnapshot World::Snapshot() const {
   return {airframes_, cascade_params_, states_, cascades_, commands_, seqs_, touching_,
-          collisions_, names_, rng_, tick_};
+          collisions_, names_, rng_, tick_, box_touching_};
 }
 
 void World::Restore(const WorldSnapshot& s) {
   const size_t n = s.states.size();
   ThrowUnless(s.airframes.size() == n && s.cascade_params.size() == n && s.cascades.size() == n &&
                   s.commands.size() == n && s.seqs.size() == n && s.touching.size() == n &&
-                  s.collisions.size() == n && s.names.size() == n,
+                  s.collisions.size() == n && s.names.size() == n && s.box_touching.size() == n,
               "World::Restore: inconsistent snapshot");
   airframes_ = s.airframes;
   cascade_params_ = s.cascade_params;
@@ -413,6 +460,7 @@ void World::Restore(const WorldSnapshot& s) {
   commands_ = s.commands;
   seqs_ = s.seqs;
   touching_ = s.touching;
+  box_touching_ = s.box_touching;
   collisions_ = s.collisions;
   names_ = s.names;
   rng_ = s.rng;

@@ -23,6 +23,8 @@
 //                 spheres overlap (other_drone set; reported once per contact onset)
 //   out_of_bounds the drone left the world bounds (physics flags it crashed)
 //   landed        the drone came to rest on the ground or a box top after being airborne
+//   contact       the drone touched a box below crash_speed_mps (box index, normal impact
+//                 speed; once per contact onset, so a drone pinned against a box leaves one)
 #pragma once
 
 #include <cstdint>
@@ -47,7 +49,7 @@ namespace counterswarm::world {
 
 /// One event of a Step() call.
 struct WorldEvent {
-  enum class Kind { kCrash, kOutOfBounds, kLanded };
+  enum class Kind { kCrash, kOutOfBounds, kLanded, kContact };
   Kind kind = Kind::kCrash;
   int drone = 0;                  // drone id
   int64_t tick = 0;               // world tick at the end of which it happened
@@ -57,7 +59,7 @@ struct WorldEvent {
   int other_drone = -1;           // the other drone of a drone-drone crash; -1 otherwise
 };
 
-/// Config name of an event kind: "crash", "out_of_bounds", "landed".
+/// Config name of an event kind: "crash", "out_of_bounds", "landed", "contact".
 const char* EventKindName(WorldEvent::Kind kind);
 
 /// The latest collision of a drone (AirSim's CollisionInfo): box touches, crashes on the
@@ -110,6 +112,7 @@ struct WorldSnapshot {
   std::vector<std::string> names;
   Rng rng;
   int64_t tick = 0;
+  std::vector<uint8_t> box_touching;
 };
 
 class World {
@@ -135,6 +138,11 @@ class World {
   void set_thread_pool(ThreadPool* pool) { pool_ = pool; }
   /// Enables drone-drone overlap crash events (default on).
   void set_drone_collisions(bool on) { drone_collisions_ = on; }
+  /// Throws Error naming the first two drones (in id order) whose collision spheres overlap
+  /// now, when drone collisions are on: they would "crash" into each other on the next
+  /// tick. `counterswarm fly` (RunFly) checks the starts of its settings with it; a world
+  /// built from settings and then re-placed (SpawnInRegions) need not.
+  void CheckNoDroneOverlaps();
 
   /// Advances every drone by `ticks` control ticks. Clears and refills events().
   void Step(int ticks = 1);
@@ -225,6 +233,7 @@ class World {
   std::vector<control::Command> commands_;
   std::vector<uint32_t> seqs_;          // last seq handed out by the typed setters
   std::vector<uint8_t> touching_;       // overlapping another drone at the end of last tick
+  std::vector<uint8_t> box_touching_;   // touching a box (below crash speed) in the last tick
   std::vector<CollisionInfo> collisions_;  // latest collision per drone
   std::vector<std::string> names_;
   // Scratch of one tick (allocated in AddDrone, not in Step).
