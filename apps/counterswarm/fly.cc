@@ -9,6 +9,7 @@
 // (config.toml, meta.json, replays/flight.json, camera/*.png) and prints a summary table.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdio>
 #include <set>
 #include <memory>
@@ -81,22 +82,44 @@ void CheckAirframes(const world::FlyConfig& cfg, const FlyCli& cli, const std::s
   }
 }
 
-// The straight-line path a drone's mission plans (start, takeoff, goto, velocity legs, land),
-// as the points where each leg ends; hover and yaw do not move it.
+// The straight-line path a drone's mission plans (start, takeoff, goto, path waypoints,
+// altitude, velocity legs, land), as the points where each leg ends. Steps that do not move
+// it (hover, yaw) or whose motion is not planned (yaw_rate turns while holding position;
+// attitude, rates, motors and free depend on the dynamics) are skipped; velocity_body legs
+// are taken in the start heading and velocity_yaw_rate legs as straight.
 std::vector<std::array<double, 3>> PlannedPath(const world::Mission& mission,
                                                const world::VehicleSettings& v, double ground_z) {
   std::array<double, 3> p = v.start_m;
   p[2] = std::max(p[2], ground_z);
   std::vector<std::array<double, 3>> path = {p};
+  auto in_frame = [&](double x, double y, double z) {
+    const std::array<double, 3> t = {x, y, z};
+    std::array<double, 3> q;
+    for (int a = 0; a < 3; ++a) q[a] = t[a] + (mission.frame == "start" ? v.start_m[a] : 0.0);
+    return q;
+  };
+  const double yaw0 = v.start_yaw_deg * std::numbers::pi / 180.0;
   for (const auto& step : mission.steps) {
     if (step.action == "takeoff") {
       p[2] = v.start_m[2] + step.altitude_m;
     } else if (step.action == "goto") {
-      for (int a = 0; a < 3; ++a) {
-        p[a] = step.target_m[a] + (mission.frame == "start" ? v.start_m[a] : 0.0);
+      p = in_frame(step.target_m[0], step.target_m[1], step.target_m[2]);
+    } else if (step.action == "path") {
+      for (size_t k = 0; k + 2 < step.waypoints_m.size(); k += 3) {
+        path.push_back(
+            in_frame(step.waypoints_m[k], step.waypoints_m[k + 1], step.waypoints_m[k + 2]));
       }
-    } else if (step.action == "velocity") {
+      p = path.back();
+      continue;
+    } else if (step.action == "altitude") {
+      p[2] = in_frame(0, 0, step.z_m)[2];
+    } else if (step.action == "velocity" || step.action == "velocity_yaw_rate") {
       for (int a = 0; a < 3; ++a) p[a] += step.velocity_mps[a] * step.duration_s;
+    } else if (step.action == "velocity_body") {
+      const auto& b = step.velocity_mps;
+      p[0] += (std::cos(yaw0) * b[0] - std::sin(yaw0) * b[1]) * step.duration_s;
+      p[1] += (std::sin(yaw0) * b[0] + std::cos(yaw0) * b[1]) * step.duration_s;
+      p[2] += b[2] * step.duration_s;
     } else if (step.action == "land") {
       p[2] = ground_z;
     } else {
@@ -230,9 +253,19 @@ void RunFlyCommand(const FlyCli& cli) {
     std::printf("%-10s %10.2f %10.2f %8d %26s %7s %9s\n", d.name.c_str(), d.distance_m,
                 d.max_speed_mps, d.crashes, pos.c_str(), steps.c_str(), d.completed ? "yes" : "no");
   }
+  for (const auto& d : r.drones) {  // why each failed step failed
+    for (size_t k = 0; k < d.steps.size(); ++k) {
+      const world::StepOutcome& o = d.steps[k];
+      if (o.succeeded || o.result == "not_run") continue;
+      std::printf("%s: step %zu (%s) %s at t = %.2f s\n", d.name.c_str(), k, o.action.c_str(),
+                  o.result.c_str(), o.end_s);
+    }
+  }
   const double rtf = r.wall_time_s > 0 ? r.sim_time_s / r.wall_time_s : 0.0;
   std::printf("\nsim time %.2f s (%lld ticks), wall time %.3f s, real-time factor %.0fx\n",
               r.sim_time_s, static_cast<long long>(r.ticks), r.wall_time_s, rtf);
+  std::printf("final world state hash %s (the same for the same config and seed)\n",
+              world::HashHex(r.state_hash).c_str());
   // The run directory is complete (meta.json end time and summary) before the verdict.
   run.Finish(r.ToJson());
   std::printf("mission completed: %s\n", r.all_completed ? "all drones" : "NOT by every drone");

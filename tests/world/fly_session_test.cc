@@ -1,5 +1,8 @@
 #include "counterswarm/world/fly_session.h"
 
+#include <fstream>
+#include <set>
+
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
@@ -70,6 +73,107 @@ TEST(FlySession, ResolvedConfigReproducesTheFlight) {
   EXPECT_EQ(ra.scene, rb.scene);
   ASSERT_EQ(a.drones.size(), 3u);
   EXPECT_EQ(a.drones[2].distance_m, b.drones[2].distance_m);
+}
+
+// Two runs of the same config and seed (1 and 2 threads) write byte-identical frames,
+// events and outcome; the wall time lives in "run" only; both print the same state hash,
+// and another seed gives another one.
+TEST(FlySession, SameSeedGivesByteIdenticalReplaysAndTheSameStateHash) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg;
+  MakeDroneRow(&cfg.world, 2, cfg.fly.spacing_m);
+  cfg.world.threads = 1;
+  const FlyResult a = RunFly(cfg, dir.path() / "a");
+  cfg.world.threads = 2;
+  const FlyResult b = RunFly(cfg, dir.path() / "b");
+  auto read = [](const std::filesystem::path& p) {
+    std::ifstream in(p);
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json ja = read(a.replay_path), jb = read(b.replay_path);
+  for (const char* key : {"frames", "events", "outcome", "scene", "agents", "seed", "dt"}) {
+    EXPECT_EQ(ja[key].dump(), jb[key].dump()) << key;
+  }
+  EXPECT_FALSE(ja["outcome"].contains("wall_time_s"));
+  EXPECT_FALSE(ja["outcome"].contains("real_time_factor"));
+  EXPECT_TRUE(ja["run"].contains("wall_time_s"));
+  EXPECT_TRUE(ja["run"].contains("real_time_factor"));
+  EXPECT_EQ(ja["version"], "1.1");
+  EXPECT_NE(a.state_hash, 0u);
+  EXPECT_EQ(a.state_hash, b.state_hash);
+  EXPECT_EQ(ja["outcome"]["state_hash"], HashHex(a.state_hash));
+  EXPECT_EQ(HashHex(0x1234), "0x0000000000001234");
+  cfg.world.seed = 2;  // the same map (map.seed), another world seed; the square mission
+  cfg.fly.max_time_s = 5;  // draws nothing, so fly a shorter session to change the state
+  const FlyResult c = RunFly(cfg, dir.path() / "c");
+  EXPECT_NE(c.state_hash, a.state_hash);
+}
+
+// Custom boxes ([[map.boxes]]) are part of the scene: the camera sees them, a drone flying
+// into one crashes on it, and the replay lists them first.
+TEST(FlySession, CustomBoxesAreSeenHitAndRecorded) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg = config::FromString<FlyConfig>(R"(
+[map]
+name = "empty"
+[[map.boxes]]
+min_m = [10.0, -3.0, 0.0]
+max_m = [12.0, 3.0, 8.0]
+[[vehicles]]
+name = "d"
+start_m = [0.0, 0.0, 3.0]
+[mission]
+frame = "world"
+[[mission.steps]]
+action = "velocity"
+velocity_mps = [6.0, 0.0, 0.0]
+duration_s = 5.0
+)");
+  {
+    World w(cfg.world);
+    ASSERT_EQ(w.scene().boxes.size(), 1u);
+    CameraConfig cam;
+    cam.width = 33;
+    cam.height = 25;
+    CameraImage img;
+    w.RenderCamera(0, cam, &img);
+    // The centre ray hits the box face at x = 10 from the camera at x = 0.10.
+    EXPECT_NEAR(img.depth(16, 12), 9.9, 0.02);
+    EXPECT_EQ(img.seg(16, 12), kSegBoxBase + 0);
+  }
+  const FlyResult r = RunFly(cfg, dir.path());
+  EXPECT_EQ(r.drones[0].crashes, 1);
+  EXPECT_EQ(r.drones[0].steps[0].result, "crashed");
+  const io::Replay replay = io::LoadReplay(r.replay_path);
+  ASSERT_EQ(replay.scene["boxes"].size(), 1u);
+  EXPECT_EQ(replay.scene["boxes"][0][0][0], 10.0);
+  int box_crashes = 0;
+  for (const auto& frame : replay.events) {
+    for (const auto& e : frame) box_crashes += e["type"] == "crash" && e.value("box", -1) == 0;
+  }
+  EXPECT_EQ(box_crashes, 1);
+  // A vehicle starting inside a custom box is refused.
+  cfg.world.vehicles[0].start_m = {11.0, 0.0, 3.0};
+  const std::string inside = testing::ErrorOf([&] { RunFly(cfg, dir.path() / "in"); });
+  EXPECT_NE(inside.find("vehicle 'd' starts at (11, 0, 3), within its collision radius"),
+            std::string::npos) << inside;
+}
+
+// configs/missions/modes.toml flies every command mode and every step succeeds.
+TEST(FlySession, CommittedModesMissionFliesEveryModeAndCompletes) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg;
+  cfg.world.map.name = "empty";
+  cfg.mission = LoadMission(std::filesystem::path(CS_SOURCE_DIR) / "configs/missions/modes.toml");
+  std::set<std::string> actions;
+  for (const auto& s : cfg.mission.steps) actions.insert(s.action);
+  EXPECT_EQ(actions.size(), MissionActions().size()) << "every action appears";
+  const FlyResult r = RunFly(cfg, dir.path());
+  for (const auto& o : r.drones[0].steps) {
+    EXPECT_TRUE(o.succeeded) << o.action << " at " << o.start_s << " s: " << o.result;
+  }
+  EXPECT_TRUE(r.all_completed);
+  EXPECT_EQ(r.drones[0].crashes, 0);
 }
 
 TEST(FlySession, CameraSnapshotsAreWritten) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/common/config.h"
 #include "support/error_of.h"
 
 namespace counterswarm::world {
@@ -104,6 +105,41 @@ TEST(Maps, BadConfigsAreErrors) {
   c.field_half_extent_m = 20;
   const std::string msg = testing::ErrorOf([&] { BuildMap(c); });
   EXPECT_NE(msg.find("could only place"), std::string::npos) << msg;
+}
+
+TEST(Maps, CustomBoxesComeFirstAndBlocksKeepTheirGapFromThem) {
+  MapConfig c = config::FromString<MapConfig>(R"(
+name = "blocks"
+[[boxes]]
+min_m = [25.0, 25.0, 0.0]
+max_m = [40.0, 40.0, 10.0]
+[[boxes]]
+min_m = [-5.0, -5.0, 20.0]
+max_m = [5.0, 5.0, 21.0]
+)");
+  const physics::Scene s = BuildMap(c);
+  ASSERT_EQ(s.boxes.size(), 2u + static_cast<size_t>(c.num_blocks));
+  EXPECT_EQ(s.boxes[0].min_W, Eigen::Vector3d(25, 25, 0));
+  EXPECT_EQ(s.boxes[1].max_W, Eigen::Vector3d(5, 5, 21));
+  for (size_t i = 2; i < s.boxes.size(); ++i) {
+    const auto& b = s.boxes[i];
+    const bool apart = b.max_W.x() + c.min_gap_m <= 25.0 || b.max_W.y() + c.min_gap_m <= 25.0;
+    EXPECT_TRUE(apart) << "block " << i << " within min_gap_m of the custom box";
+  }
+  // Empty map + boxes: just the boxes.
+  c.name = "empty";
+  EXPECT_EQ(BuildMap(c).boxes.size(), 2u);
+  // Bad boxes name their index and what is wrong.
+  c.boxes[1].max_m = {5.0, -6.0, 21.0};
+  EXPECT_NE(testing::ErrorOf([&] { c.Validate(); })
+                .find("map.boxes[1]: min_m must be below max_m on every axis"),
+            std::string::npos);
+  c.boxes[1].max_m = {5.0, 5.0, std::nan("")};
+  EXPECT_NE(testing::ErrorOf([&] { c.Validate(); }).find("finite"), std::string::npos);
+  const std::string e = testing::ErrorOf([] {
+    config::FromString<MapConfig>("[[boxes]]\nmin_m = [0.0, 0.0]\n", "scene.toml");
+  });
+  EXPECT_NE(e.find("boxes[0].min_m"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ json Replay::ToJson() const {
           {"channels", channels},
           {"frames", frames_j},
           {"events", events},
-          {"outcome", outcome}};
+          {"outcome", outcome},
+          {"run", run}};
 }
 
 ReplayWriter::ReplayWriter(std::string env, double dt, uint64_t seed,
@@ -156,6 +157,8 @@ Replay ReplayFromJson(const json& j) {
     r.events.assign(static_cast<size_t>(count), json::array());
   }
   r.outcome = j.value("outcome", json::object());
+  r.run = j.value("run", json::object());
+  ThrowUnless(r.run.is_object(), "replay: 'run' must be an object");
   return r;
 }
 

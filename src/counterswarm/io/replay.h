@@ -1,15 +1,18 @@
 // Replays: recorded episodes for the viewer and for divergence checks (DESIGN.md §5,
 // docs/formats.md). JSON, versioned, frames stored column-wise:
 //
-//   { "format": "counterswarm-replay", "version": "1.0", "env": "fly", "dt": 0.02,
+//   { "format": "counterswarm-replay", "version": "1.1", "env": "fly", "dt": 0.02,
 //     "seed": 7, "config": {...}, "scene": {...},
 //     "agents": [ {"id": 0, "team": 0, "kind": "quadrotor", "radius": 0.2}, ... ],
 //     "channels": {"position": 3, "orientation": 4, "alive": 1},   // values per agent
 //     "frames": { "count": F, "t": [F times],
 //                 "position": [[N*3 numbers of frame 0], [frame 1], ...], ... },
 //     "events": [[events of frame 0], ...],     // each event an object with "type"
-//     "outcome": {...} }
+//     "outcome": {...},
+//     "run": {"wall_time_s": ..., ...} }        // run-dependent: not part of determinism
 //
+// Everything but "run" depends only on the config and the seed: two runs of the same seed
+// write identical frames, events and outcome (frame values are rounded to float32).
 // One flat array per channel per frame keeps a 1000-agent, 2000-frame replay compact and
 // fast to load. The reader rejects a wrong format, a newer major version or inconsistent
 // lengths with an Error naming what is wrong.
@@ -28,7 +31,7 @@ namespace counterswarm::io {
 
 inline constexpr const char* kReplayFormat = "counterswarm-replay";
 inline constexpr int kReplayMajorVersion = 1;
-inline constexpr int kReplayMinorVersion = 0;
+inline constexpr int kReplayMinorVersion = 1;  // 1.1: "run"
 
 /// One agent of a replay.
 struct ReplayAgent {
@@ -51,6 +54,8 @@ struct Replay {
   std::map<std::string, std::vector<std::vector<double>>> frames;  // name -> frame -> flat
   std::vector<nlohmann::json> events;                       // (frames) arrays of events
   nlohmann::json outcome = nlohmann::json::object();
+  // Run-dependent values (wall time, real-time factor): outside the deterministic part.
+  nlohmann::json run = nlohmann::json::object();
 
   int64_t num_frames() const { return static_cast<int64_t>(t.size()); }
   nlohmann::json ToJson() const;
@@ -71,6 +76,7 @@ class ReplayWriter {
   /// Adds an event (an object with at least "type") to the current frame.
   void AddEvent(nlohmann::json event);
   void SetOutcome(nlohmann::json outcome) { replay_.outcome = std::move(outcome); }
+  void SetRun(nlohmann::json run) { replay_.run = std::move(run); }
   /// Checks completeness and writes the replay atomically.
   void Save(const std::filesystem::path& path) const;
   const Replay& replay() const { return replay_; }

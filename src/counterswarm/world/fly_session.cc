@@ -102,12 +102,22 @@ nlohmann::json SceneToJson(const physics::Scene& scene) {
                       {scene.bounds_max_W.x(), scene.bounds_max_W.y(), scene.bounds_max_W.z()}}}};
 }
 
+std::string HashHex(uint64_t hash) { return fmt::format("0x{:016x}", hash); }
+
 nlohmann::json FlyResult::ToJson() const {
+  nlohmann::json j = OutcomeJson();
+  j["wall_time_s"] = wall_time_s;
+  j["real_time_factor"] = wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0;
+  return j;
+}
+
+nlohmann::json FlyResult::OutcomeJson() const {
   nlohmann::json ds = nlohmann::json::array();
   for (const auto& d : drones) {
     nlohmann::json steps = nlohmann::json::array();
     for (const auto& o : d.steps) {
       steps.push_back({{"action", o.action},
+                       {"result", o.result},
                        {"succeeded", o.succeeded},
                        {"timed_out", o.timed_out},
                        {"start_s", o.start_s},
@@ -125,9 +135,8 @@ nlohmann::json FlyResult::ToJson() const {
   }
   return {{"drones", ds},
           {"sim_time_s", sim_time_s},
-          {"wall_time_s", wall_time_s},
-          {"real_time_factor", wall_time_s > 0 ? sim_time_s / wall_time_s : 0.0},
           {"ticks", ticks},
+          {"state_hash", HashHex(state_hash)},
           {"all_completed", all_completed}};
 }
 
@@ -286,6 +295,7 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
 
   result.ticks = world.tick();
   result.sim_time_s = world.time_s();
+  result.state_hash = world.StateHash();
   result.all_completed = true;
   for (int i = 0; i < n; ++i) {
     DroneSummary& d = result.drones[i];
@@ -297,7 +307,10 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
     d.completed = runners[i].completed();
     result.all_completed = result.all_completed && d.completed;
   }
-  replay.SetOutcome(result.ToJson());
+  // Run-dependent numbers go to "run", outside the deterministic frames, events and outcome.
+  replay.SetOutcome(result.OutcomeJson());
+  replay.SetRun({{"wall_time_s", result.wall_time_s},
+                 {"real_time_factor", result.ToJson()["real_time_factor"]}});
   std::filesystem::create_directories(out_dir / "replays");
   result.replay_path = out_dir / "replays" / "flight.json";
   replay.Save(result.replay_path);

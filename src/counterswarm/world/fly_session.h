@@ -98,10 +98,17 @@ struct FlyResult {
   double wall_time_s = 0.0;  // s of wall-clock time for the simulation loop
   int64_t ticks = 0;
   bool all_completed = false;
+  uint64_t state_hash = 0;   // World::StateHash() at the end (same seed: same hash)
   std::filesystem::path replay_path;             // replays/flight.json
   std::vector<std::filesystem::path> camera_files;  // camera/*.png
+  /// Everything (meta.json's summary): OutcomeJson() plus wall_time_s and real_time_factor.
   nlohmann::json ToJson() const;
+  /// The part that depends only on the config and seed (the replay's outcome): no wall time.
+  nlohmann::json OutcomeJson() const;
 };
+
+/// "0x" and 16 hex digits (how fly prints and stores state hashes).
+std::string HashHex(uint64_t hash);
 
 /// Runs the session (after checking that no two vehicles' bodies overlap at their starts,
 /// World::CheckNoDroneOverlaps); writes `out_dir`/replays/flight.json and, for camera-enabled vehicles,

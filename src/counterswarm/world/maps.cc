@@ -3,10 +3,25 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/rng.h"
 
 namespace counterswarm::world {
+
+void BoxSettings::Validate() const {
+  for (int a = 0; a < 3; ++a) {
+    ThrowUnless(std::isfinite(min_m[a]) && std::isfinite(max_m[a]) && std::abs(min_m[a]) <= 1e5 &&
+                    std::abs(max_m[a]) <= 1e5,
+                "min_m and max_m entries must be finite and within ±100000 m, got [{}, {}, {}] "
+                "and [{}, {}, {}]",
+                min_m[0], min_m[1], min_m[2], max_m[0], max_m[1], max_m[2]);
+    ThrowUnless(min_m[a] < max_m[a],
+                "min_m must be below max_m on every axis (a box with volume), axis {}: {} >= {}",
+                a, min_m[a], max_m[a]);
+  }
+}
 
 void MapConfig::Validate() const {
   ThrowUnless(name == "empty" || name == "blocks",
@@ -33,6 +48,15 @@ void MapConfig::Validate() const {
   ThrowUnless(friction >= 0, "map.friction must be >= 0, got {}", friction);
   ThrowUnless(contact_preset == "custom" || contact_preset == "airsim",
               "map.contact_preset must be 'custom' or 'airsim', got '{}'", contact_preset);
+  ThrowUnless(boxes.size() <= 100000, "map.boxes holds at most 100000 boxes, got {}",
+              boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    try {
+      boxes[i].Validate();
+    } catch (const Error& e) {
+      throw Error(fmt::format("map.boxes[{}]: {}", i, e.what()));
+    }
+  }
 }
 
 double HorizontalDistanceToBox(const physics::Box& box, double x, double y) {
@@ -62,7 +86,14 @@ physics::Scene BuildMap(const MapConfig& config) {
   scene.material.friction = config.friction;
   scene.material.ground_lock = config.ground_lock;
   if (config.contact_preset == "airsim") scene.material = physics::ContactMaterial::AirSim();
+  for (const BoxSettings& b : config.boxes) {
+    physics::Box box;
+    box.min_W = {b.min_m[0], b.min_m[1], b.min_m[2]};
+    box.max_W = {b.max_m[0], b.max_m[1], b.max_m[2]};
+    scene.boxes.push_back(box);
+  }
   if (config.name == "empty") return scene;
+  const size_t num_custom = scene.boxes.size();
 
   // blocks: rejection sampling in a fixed order; each draw uses a fixed number of numbers so
   // the field depends only on the seed and the config.
@@ -70,12 +101,12 @@ physics::Scene BuildMap(const MapConfig& config) {
   const double half = config.field_half_extent_m;
   const int max_tries = 200 * std::max(1, config.num_blocks);
   int tries = 0;
-  scene.boxes.reserve(config.num_blocks);
-  while (static_cast<int>(scene.boxes.size()) < config.num_blocks) {
+  scene.boxes.reserve(num_custom + config.num_blocks);
+  while (static_cast<int>(scene.boxes.size() - num_custom) < config.num_blocks) {
     ThrowUnless(tries++ < max_tries,
                 "map: could only place {} of {} blocks in the field (field_half_extent_m {}, "
                 "clear_radius_m {}, min_gap_m {}); lower num_blocks or enlarge the field",
-                scene.boxes.size(), config.num_blocks, half, config.clear_radius_m,
+                scene.boxes.size() - num_custom, config.num_blocks, half, config.clear_radius_m,
                 config.min_gap_m);
     const double sx = rng.Uniform(config.block_size_m[0], config.block_size_m[1]);
     const double sy = rng.Uniform(config.block_size_m[0], config.block_size_m[1]);

@@ -7,15 +7,34 @@
 //           area around the origin stays free, and boxes keep min_gap_m between each other
 //           so there are corridors to fly through. Same seed -> the same boxes, bit for bit
 //           (counterswarm::Rng, rejection sampling in a fixed order).
+//
+// Either map also takes a list of custom boxes ([[map.boxes]], each min_m/max_m corners):
+// the scene lists them first (box indices 0..k-1, so their indices and segmentation ids do
+// not depend on the generator), and generated blocks keep min_gap_m from them too. The
+// camera, contacts and replays see them like any other box.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "counterswarm/physics/scene.h"
 
 namespace counterswarm::world {
+
+/// One custom box of a scene ([[map.boxes]]): axis-aligned, by its corners.
+struct BoxSettings {
+  std::array<double, 3> min_m = {0.0, 0.0, 0.0};  // m, min corner (ENU)
+  std::array<double, 3> max_m = {1.0, 1.0, 1.0};  // m, max corner; > min_m on every axis
+
+  template <class V>
+  void Visit(V& v) {
+    v("min_m", min_m);
+    v("max_m", max_m);
+  }
+  void Validate() const;
+};
 
 /// Which map to build and its knobs ([map] in the settings file).
 struct MapConfig {
@@ -36,6 +55,7 @@ struct MapConfig {
   bool ground_lock = false;     // AirSim's ground lock: landing straight on rests at once
   std::string contact_preset = "custom";  // "custom" (the three keys above) or "airsim":
                                           // restitution 0.55, friction 0.5, ground lock on
+  std::vector<BoxSettings> boxes;         // custom boxes, added to either map
 
   template <class V>
   void Visit(V& v) {
@@ -54,6 +74,7 @@ struct MapConfig {
     v("friction", friction);
     v("ground_lock", ground_lock);
     v("contact_preset", contact_preset);
+    v.List("boxes", boxes);
   }
   /// Throws Error naming the key for unknown map names or inconsistent ranges.
   void Validate() const;
