@@ -2,6 +2,7 @@
 
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
+#include "counterswarm/env/dogfight/dogfight_env.h"
 #include "counterswarm/env/flight/flight_env.h"
 #include "counterswarm/env/perimeter/perimeter_env.h"
 
@@ -28,6 +29,9 @@ EnvEntry Entry(std::string name, std::string summary) {
 
 const std::vector<EnvEntry>& EnvRegistry() {
   static const std::vector<EnvEntry> entries = {
+      Entry<dogfight::DogfightConfig, dogfight::DogfightEnv>(
+          "dogfight", "1-vs-1 quadrotor dogfight (real physics): trainee vs frozen trainer, "
+                      "interdiction cone, thesis ch. 2 (3-D)"),
       Entry<flight::FlightConfig, flight::FlightEnv>(
           "flight", "one quadrotor (real physics) flies to a random waypoint and holds it (3-D)"),
       Entry<perimeter::PerimeterConfig, perimeter::PerimeterEnv>(
