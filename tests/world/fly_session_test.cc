@@ -176,6 +176,38 @@ TEST(FlySession, CommittedModesMissionFliesEveryModeAndCompletes) {
   EXPECT_EQ(r.drones[0].crashes, 0);
 }
 
+// Enabled sensors are recorded: one channel per reading; noise off gives the truth.
+TEST(FlySession, EnabledSensorsAreRecordedInTheReplay) {
+  counterswarm::testing::TempDir dir;
+  FlyConfig cfg = config::FromString<FlyConfig>(R"(
+[fly]
+max_time_s = 2.0
+[sensors]
+noise = false
+[sensors.imu]
+enabled = true
+[sensors.gps]
+enabled = true
+[sensors.barometer]
+enabled = true
+[sensors.magnetometer]
+enabled = true
+)");
+  const FlyResult r = RunFly(cfg, dir.path());
+  const io::Replay replay = io::LoadReplay(r.replay_path);
+  for (const char* c : {"imu_gyro", "imu_accel", "gps_position", "gps_velocity", "gps_valid",
+                        "baro_altitude", "mag_field"}) {
+    EXPECT_TRUE(replay.channels.count(c)) << c;
+  }
+  // Ideal sensors: the GPS position is the recorded position (both rounded to float32).
+  EXPECT_EQ(replay.frames.at("gps_position").back(), replay.frames.at("position").back());
+  EXPECT_EQ(replay.frames.at("gps_valid").back()[0], 1.0);
+  // Without sensors the replay has only the state channels.
+  FlyConfig plain;
+  plain.fly.max_time_s = 1.0;
+  EXPECT_EQ(io::LoadReplay(RunFly(plain, dir.path() / "plain").replay_path).channels.size(), 5u);
+}
+
 TEST(FlySession, CameraSnapshotsAreWritten) {
   counterswarm::testing::TempDir dir;
   FlyConfig cfg = config::FromString<FlyConfig>(R"(

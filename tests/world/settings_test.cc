@@ -256,5 +256,54 @@ TEST(Settings, OverlappingStartsAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "run"));
 }
 
+
+// The [sensors] section (docs/sensors.md): AirSim's keys, strict like every other section.
+TEST(Settings, SensorsSectionParsesAndErrorsNameFileLineAndKey) {
+  counterswarm::testing::TempDir dir;
+  const WorldSettings s = LoadWorldSettings(Write(dir, R"(
+[sensors]
+noise = false
+origin_latitude_deg = 37.87
+[sensors.imu]
+enabled = true
+angular_random_walk = 0.5
+[sensors.gps]
+enabled = true
+update_latency = 0.1
+[sensors.barometer]
+drift_model = "gauss_markov"
+[sensors.magnetometer]
+field_gauss = [0.2, 0.0, -0.4]
+)"));
+  EXPECT_FALSE(s.sensors.noise);
+  EXPECT_EQ(s.sensors.origin_latitude_deg, 37.87);
+  EXPECT_TRUE(s.sensors.imu.enabled);
+  EXPECT_EQ(s.sensors.imu.angular_random_walk, 0.5);
+  EXPECT_TRUE(s.sensors.gps.enabled);
+  EXPECT_EQ(s.sensors.gps.update_latency, 0.1);
+  EXPECT_FALSE(s.sensors.barometer.enabled);
+  EXPECT_EQ(s.sensors.barometer.drift_model, "gauss_markov");
+  EXPECT_EQ(s.sensors.magnetometer.field_gauss, (std::array<double, 3>{0.2, 0.0, -0.4}));
+  EXPECT_FALSE(LoadWorldSettings(Write(dir, "")).sensors.any_enabled()) << "sensors are opt-in";
+  // Round trip.
+  EXPECT_EQ(config::ToTomlString(config::FromString<WorldSettings>(config::ToTomlString(s))),
+            config::ToTomlString(s));
+  // Unknown key, range error, bad choice: each names the file, the line and the key.
+  const auto unknown = Write(dir, "seed = 1\n[sensors.imu]\nenabled = true\narw = 0.3\n");
+  const std::string u = LoadError(unknown);
+  EXPECT_NE(u.find(unknown.string() + ":4"), std::string::npos) << u;
+  EXPECT_NE(u.find("sensors.imu.arw"), std::string::npos) << u;
+  const std::string rate = LoadError(Write(dir, "[sensors.gps]\nenabled = true\nupdate_frequency = -5.0\n"));
+  EXPECT_NE(rate.find("settings.toml:3: sensors.gps.update_frequency must be in (0, 10000] Hz"),
+            std::string::npos)
+      << rate;
+  const std::string drift = LoadError(Write(dir, "[sensors.barometer]\ndrift_model = \"brownian\"\n"));
+  EXPECT_NE(drift.find("sensors.barometer.drift_model must be one of airsim, gauss_markov"),
+            std::string::npos)
+      << drift;
+  const std::string type = LoadError(Write(dir, "[sensors]\nnoise = 1\n"));
+  EXPECT_NE(type.find("sensors.noise"), std::string::npos) << type;
+}
+
 }  // namespace
 }  // namespace counterswarm::world

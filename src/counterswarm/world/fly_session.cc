@@ -176,6 +176,41 @@ void RecordFrame(const World& world, io::ReplayWriter* w, std::vector<double>* s
   put("alive", 1, [](const physics::QuadrotorState& x, double* o) {
     o[0] = (x.crashed || x.invalid) ? 0.0 : 1.0;
   });
+  // Enabled sensors (world/sensors, docs/sensors.md): what each drone's sensors report now.
+  const sensors::SensorSettings& ss = world.sensor_settings();
+  auto put_sensor = [&](const char* name, int dim, auto fill) {
+    scratch->assign(static_cast<size_t>(n) * dim, 0.0);
+    for (int i = 0; i < n; ++i) fill(i, scratch->data() + static_cast<size_t>(i) * dim);
+    w->Set(name, *scratch);
+  };
+  auto vec3 = [](const Eigen::Vector3d& v, double* o) { o[0] = v.x(), o[1] = v.y(), o[2] = v.z(); };
+  if (ss.imu.enabled) {
+    put_sensor("imu_gyro", 3, [&](int i, double* o) { vec3(world.ReadImu(i).angular_velocity_B, o); });
+    put_sensor("imu_accel", 3, [&](int i, double* o) { vec3(world.ReadImu(i).linear_acceleration_B, o); });
+  }
+  if (ss.gps.enabled) {
+    put_sensor("gps_position", 3, [&](int i, double* o) { vec3(world.ReadGps(i).p_W, o); });
+    put_sensor("gps_velocity", 3, [&](int i, double* o) { vec3(world.ReadGps(i).v_W, o); });
+    put_sensor("gps_valid", 1, [&](int i, double* o) { o[0] = world.ReadGps(i).valid ? 1.0 : 0.0; });
+  }
+  if (ss.barometer.enabled) {
+    put_sensor("baro_altitude", 1, [&](int i, double* o) { o[0] = world.ReadBarometer(i).altitude_m; });
+  }
+  if (ss.magnetometer.enabled) {
+    put_sensor("mag_field", 3, [&](int i, double* o) { vec3(world.ReadMagnetometer(i).field_B, o); });
+  }
+}
+
+// The replay channels of `world`: the state, then one per enabled sensor reading.
+std::vector<std::pair<std::string, int>> ReplayChannels(const World& world) {
+  std::vector<std::pair<std::string, int>> c = {
+      {"position", 3}, {"orientation", 4}, {"velocity", 3}, {"motor", 4}, {"alive", 1}};
+  const sensors::SensorSettings& ss = world.sensor_settings();
+  if (ss.imu.enabled) c.insert(c.end(), {{"imu_gyro", 3}, {"imu_accel", 3}});
+  if (ss.gps.enabled) c.insert(c.end(), {{"gps_position", 3}, {"gps_velocity", 3}, {"gps_valid", 1}});
+  if (ss.barometer.enabled) c.push_back({"baro_altitude", 1});
+  if (ss.magnetometer.enabled) c.push_back({"mag_field", 3});
+  return c;
 }
 
 void Snapshot(const World& world, const std::vector<int>& camera_drones,
@@ -219,10 +254,7 @@ FlyResult RunFly(const FlyConfig& config, const std::filesystem::path& out_dir,
   }
   io::ReplayWriter replay("fly", world.tick_s() * config.fly.replay_every_ticks,
                           config.world.seed, agents);
-  for (const auto& [name, dim] : std::vector<std::pair<std::string, int>>{
-           {"position", 3}, {"orientation", 4}, {"velocity", 3}, {"motor", 4}, {"alive", 1}}) {
-    replay.AddChannel(name, dim);
-  }
+  for (const auto& [name, dim] : ReplayChannels(world)) replay.AddChannel(name, dim);
   replay.SetConfig(resolved_config);
   nlohmann::json scene = SceneToJson(world.scene());
   nlohmann::json names = nlohmann::json::array();

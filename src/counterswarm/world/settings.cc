@@ -25,6 +25,7 @@ void WorldSettings::Validate() const {
   map.Validate();
   physics.Validate();
   control.Validate();
+  sensors.Validate();
   ThrowUnless(vehicles.size() <= 100000, "at most 100000 vehicles, got {}", vehicles.size());
   for (size_t i = 0; i < vehicles.size(); ++i) {
     try {

@@ -8,6 +8,8 @@
 //   [map]      ...                # world/maps.h: name, seed, num_blocks, sizes, bounds
 //   [physics]  ...                # physics/dynamics.h PhysicsParams: substep, wind, ...
 //   [control]  ...                # control/cascade.h CascadeParams: gains, limits
+//   [sensors]  ...                # world/sensors/sensor_params.h: IMU, GPS, barometer,
+//                                 # magnetometer (AirSim's models; all off by default)
 //   [[vehicles]]
 //   name = "drone0"
 //   airframe = "generic_quad"     # data/airframes/<name>.toml
@@ -29,6 +31,7 @@
 #include "counterswarm/physics/dynamics.h"
 #include "counterswarm/world/camera.h"
 #include "counterswarm/world/maps.h"
+#include "counterswarm/world/sensors/sensor_params.h"
 
 namespace counterswarm::world {
 
@@ -59,6 +62,7 @@ struct WorldSettings {
   MapConfig map;
   physics::PhysicsParams physics;
   control::CascadeParams control;
+  sensors::SensorSettings sensors;  // every vehicle carries these (docs/sensors.md)
   std::vector<VehicleSettings> vehicles = {VehicleSettings{}};
 
   template <class V>
@@ -69,6 +73,7 @@ struct WorldSettings {
     v.Section("map", map);
     v.Section("physics", physics);
     v.Section("control", control);
+    v.Section("sensors", sensors);
     v.List("vehicles", vehicles);
   }
   /// Validates every section; vehicle errors name the vehicle index.

@@ -24,7 +24,11 @@ const char* EventKindName(WorldEvent::Kind kind) {
 
 World::World(physics::Scene scene, physics::PhysicsParams physics, uint64_t seed,
              ThreadPool* pool)
-    : scene_(std::move(scene)), physics_(physics), pool_(pool), rng_(seed, /*stream=*/0x3031D) {
+    : scene_(std::move(scene)),
+      physics_(physics),
+      pool_(pool),
+      seed_(seed),
+      rng_(seed, /*stream=*/0x3031D) {
   physics_.Validate();
 }
 
@@ -64,6 +68,7 @@ World::World(const WorldSettings& settings, ThreadPool* pool)
     PlaceDrone(id, p, v.start_yaw_deg * std::numbers::pi / 180.0,
                /*airborne=*/p.z() > scene_.ground_z + 1e-9);
   }
+  if (settings.sensors.any_enabled()) ConfigureSensors(settings.sensors);
 }
 
 void World::CheckNoDroneOverlaps() {
@@ -121,6 +126,12 @@ int World::AddDrone(const physics::QuadrotorParams& airframe,
   overlap_xy_.resize(2 * states_.size());
   overlap_finite_.resize(states_.size());
   events_.reserve(4 * states_.size());
+  if (sensors_on_) {
+    sensor_states_.emplace_back();
+    sensors::InitSensors(sensor_settings_, tick_ns(), &sensor_states_.back());
+    sensors::ResetSensors(sensor_settings_, TruthOf(id, Eigen::Vector3d::Zero(), time_s()),
+                          tick_ * tick_ns(), seed_, id, /*hot=*/false, &sensor_states_.back());
+  }
   return id;
 }
 
@@ -133,10 +144,21 @@ int World::Check(int drone) const {
 // ---------------------------------------------------------------------------- stepping
 
 void World::StepDrones(int64_t begin, int64_t end) {
+  // The sensors of a drone are updated right after its physics, in the same (possibly
+  // parallel) loop: they read only that drone's state and own streams.
+  const double dt = physics_.tick_s();
+  const double t_end = static_cast<double>(tick_ + 1) * dt;  // == time_s() after the tick
+  const int64_t now_ns = (tick_ + 1) * tick_ns();
   for (int64_t i = begin; i < end; ++i) {
     tick_events_[i] = physics::ContactEvent{};
+    const Eigen::Vector3d v0 = states_[i].v_WB;
     control::StepControlledTick(cascade_params_[i], &cascades_[i], commands_[i], airframes_[i],
                                 scene_, physics_, &states_[i], &tick_events_[i]);
+    if (sensors_on_) {
+      const Eigen::Vector3d a_W = (states_[i].v_WB - v0) / dt;
+      sensors::UpdateSensors(sensor_settings_, TruthOf(static_cast<int>(i), a_W, t_end), now_ns,
+                             dt, &sensor_states_[i]);
+    }
   }
 }
 
@@ -334,6 +356,77 @@ DroneSensors World::Sense(int drone) const {
   return s;
 }
 
+// ---------------------------------------------------------------------------- sensors
+
+sensors::SensorTruth World::TruthOf(int drone, const Eigen::Vector3d& a_W, double time_s) const {
+  const physics::QuadrotorState& x = states_[drone];
+  sensors::SensorTruth t;
+  t.time_s = time_s;
+  t.p_W = x.p_WB;
+  t.v_W = x.v_WB;
+  t.a_W = a_W;
+  t.q_WB = x.q_WB;
+  t.w_B = x.w_WB_B;
+  t.gravity = airframes_[drone].gravity;
+  t.origin.latitude_deg = sensor_settings_.origin_latitude_deg;
+  t.origin.longitude_deg = sensor_settings_.origin_longitude_deg;
+  t.origin.altitude_m = physics_.origin_altitude_m;
+  return t;
+}
+
+void World::ConfigureSensors(const sensors::SensorSettings& settings) {
+  settings.Validate();
+  sensor_settings_ = settings;
+  sensors_on_ = settings.any_enabled();
+  sensor_states_.clear();
+  if (!sensors_on_) return;
+  sensor_states_.resize(states_.size());
+  for (int i = 0; i < num_drones(); ++i) {
+    sensors::InitSensors(sensor_settings_, tick_ns(), &sensor_states_[i]);
+    sensors::ResetSensors(sensor_settings_, TruthOf(i, Eigen::Vector3d::Zero(), time_s()),
+                          tick_ * tick_ns(), seed_, i, /*hot=*/false, &sensor_states_[i]);
+  }
+}
+
+void World::ResetSensors(int drone, uint64_t seed, bool hot) {
+  Check(drone);
+  if (!sensors_on_) return;
+  sensors::ResetSensors(sensor_settings_, TruthOf(drone, Eigen::Vector3d::Zero(), time_s()),
+                        tick_ * tick_ns(), seed, drone, hot, &sensor_states_[drone]);
+}
+
+void World::FlushDroneSensors(int drone) {
+  if (!sensors_on_) return;
+  sensors::FlushSensors(sensor_settings_, TruthOf(drone, Eigen::Vector3d::Zero(), time_s()),
+                        tick_ * tick_ns(), &sensor_states_[drone]);
+}
+
+const sensors::ImuReading& World::ReadImu(int drone) const {
+  Check(drone);
+  ThrowUnless(sensor_settings_.imu.enabled, "ReadImu: the IMU is not enabled (sensors.imu.enabled)");
+  return sensor_states_[drone].imu.output;
+}
+
+const sensors::GpsReading& World::ReadGps(int drone) const {
+  Check(drone);
+  ThrowUnless(sensor_settings_.gps.enabled, "ReadGps: the GPS is not enabled (sensors.gps.enabled)");
+  return sensor_states_[drone].gps.pipe.output;
+}
+
+const sensors::BarometerReading& World::ReadBarometer(int drone) const {
+  Check(drone);
+  ThrowUnless(sensor_settings_.barometer.enabled,
+              "ReadBarometer: the barometer is not enabled (sensors.barometer.enabled)");
+  return sensor_states_[drone].baro.pipe.output;
+}
+
+const sensors::MagnetometerReading& World::ReadMagnetometer(int drone) const {
+  Check(drone);
+  ThrowUnless(sensor_settings_.magnetometer.enabled,
+              "ReadMagnetometer: the magnetometer is not enabled (sensors.magnetometer.enabled)");
+  return sensor_states_[drone].mag.pipe.output;
+}
+
 void World::RenderCamera(int drone, const CameraConfig& camera, CameraImage* out) const {
   Check(drone);
   camera.Validate();
@@ -362,6 +455,7 @@ void World::PlaceDrone(int drone, const Eigen::Vector3d& p_W, double yaw_rad, bo
   touching_[drone] = 0;
   box_touching_[drone] = 0;
   collisions_[drone] = CollisionInfo{};
+  FlushDroneSensors(drone);
 }
 
 void World::SetDroneState(int drone, const physics::QuadrotorState& state) {
@@ -385,6 +479,7 @@ void World::SetDroneState(int drone, const physics::QuadrotorState& state) {
   touching_[drone] = 0;
   box_touching_[drone] = 0;
   collisions_[drone] = CollisionInfo{};
+  FlushDroneSensors(drone);
 }
 
 namespace {
@@ -444,14 +539,15 @@ void World::SpawnInRegions(std::span<const SpawnRegion> regions, double min_sepa
 
 WorldSnapshot World::Snapshot() const {
   return {airframes_, cascade_params_, states_, cascades_, commands_, seqs_, touching_,
-          collisions_, names_, rng_, tick_, box_touching_};
+          collisions_, names_, rng_, tick_, box_touching_, sensor_settings_, sensor_states_};
 }
 
 void World::Restore(const WorldSnapshot& s) {
   const size_t n = s.states.size();
   ThrowUnless(s.airframes.size() == n && s.cascade_params.size() == n && s.cascades.size() == n &&
                   s.commands.size() == n && s.seqs.size() == n && s.touching.size() == n &&
-                  s.collisions.size() == n && s.names.size() == n && s.box_touching.size() == n,
+                  s.collisions.size() == n && s.names.size() == n && s.box_touching.size() == n &&
+                  s.sensor_states.size() == (s.sensor_settings.any_enabled() ? n : 0),
               "World::Restore: inconsistent snapshot");
   airframes_ = s.airframes;
   cascade_params_ = s.cascade_params;
@@ -465,6 +561,9 @@ void World::Restore(const WorldSnapshot& s) {
   names_ = s.names;
   rng_ = s.rng;
   tick_ = s.tick;
+  sensor_settings_ = s.sensor_settings;
+  sensors_on_ = s.sensor_settings.any_enabled();
+  sensor_states_ = s.sensor_states;
   tick_events_.assign(n, physics::ContactEvent{});
   was_landed_.assign(n, 0);
   overlap_xy_.assign(2 * n, 0.0);
@@ -476,6 +575,9 @@ uint64_t World::StateHash() const {
   uint64_t h = HashCombine(0x5EED, static_cast<uint64_t>(tick_));
   h = HashCombine(h, rng_.StateHash());
   for (const auto& x : states_) h = HashCombine(h, physics::StateHash(x));
+  if (sensors_on_) {
+    for (const auto& x : sensor_states_) h = HashCombine(h, sensors::HashSensors(sensor_settings_, x));
+  }
   return h;
 }
 

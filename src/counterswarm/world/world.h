@@ -25,6 +25,19 @@
 //   landed        the drone came to rest on the ground or a box top after being airborne
 //   contact       the drone touched a box below crash_speed_mps (box index, normal impact
 //                 speed; once per contact onset, so a drone pinned against a box leaves one)
+//
+// Sensors (docs/sensors.md). Each drone may carry AirSim's IMU, GPS, barometer and
+// magnetometer (world/sensors/, settings [sensors]; all off by default, and then the world
+// does no sensor work and its StateHash is what it was without them). They are updated
+// once per tick inside the per-drone step, after the physics, from the drone's ground truth
+// (the accelerometer from the mean acceleration over the tick, (v_end - v_start) / tick);
+// each sensor has its own Rng stream seeded from (world seed, drone id, sensor), so results
+// stay bit-identical for any thread count and a drone's noise does not depend on the other
+// drones. ReadImu / ReadGps / ReadBarometer / ReadMagnetometer are AirSim's getImuData,
+// getGpsData, getBarometerData, getMagnetometerData; Sense() stays the ground truth.
+// Teleports (PlaceDrone, SetDroneState, SpawnInRegions) flush the sensors' delay lines and
+// re-sample them at the new state (biases, drift and GPS convergence are kept);
+// ResetSensors is AirSim's sensor reset (cold) or a converged start (hot).
 #pragma once
 
 #include <cstdint>
@@ -43,6 +56,7 @@
 #include "counterswarm/physics/quadrotor.h"
 #include "counterswarm/physics/scene.h"
 #include "counterswarm/world/camera.h"
+#include "counterswarm/world/sensors/sensor_suite.h"
 #include "counterswarm/world/settings.h"
 
 namespace counterswarm::world {
@@ -113,6 +127,8 @@ struct WorldSnapshot {
   Rng rng;
   int64_t tick = 0;
   std::vector<uint8_t> box_touching;
+  sensors::SensorSettings sensor_settings;
+  std::vector<sensors::DroneSensorState> sensor_states;  // empty when no sensor is enabled
 };
 
 class World {
@@ -181,7 +197,24 @@ class World {
   bool CommandDone(int drone) const;
 
   // --- Sensing.
+  /// Ground truth (AirSim's getMultirotorState).
   DroneSensors Sense(int drone) const;
+
+  // --- On-board sensors (docs/sensors.md). The latest output of each; a reading with
+  // valid == false has no sample yet (GPS startup delay, latency). Each throws Error when
+  // that sensor is not enabled (sensor_settings()).
+  const sensors::ImuReading& ReadImu(int drone) const;
+  const sensors::GpsReading& ReadGps(int drone) const;
+  const sensors::BarometerReading& ReadBarometer(int drone) const;
+  const sensors::MagnetometerReading& ReadMagnetometer(int drone) const;
+  /// Sets the sensors of every drone (validates; throws Error) and resets them all (cold
+  /// start, streams seeded from the world seed). Allocates.
+  void ConfigureSensors(const sensors::SensorSettings& settings);
+  const sensors::SensorSettings& sensor_settings() const { return sensor_settings_; }
+  /// AirSim's reset of one drone's sensors now, with streams seeded from (seed, drone,
+  /// sensor): `hot` = false is a cold start (GPS from eph_initial, startup delays), true a
+  /// converged one (every output valid at once). No-op without sensors. Allocates nothing.
+  void ResetSensors(int drone, uint64_t seed, bool hot = false);
   const physics::QuadrotorState& state(int drone) const { return states_[Check(drone)]; }
   const physics::QuadrotorParams& airframe(int drone) const { return airframes_[Check(drone)]; }
   const std::string& name(int drone) const { return names_[Check(drone)]; }
@@ -208,14 +241,17 @@ class World {
   /// Captures / restores every mutable part of the world (drone count included).
   WorldSnapshot Snapshot() const;
   void Restore(const WorldSnapshot& snapshot);
-  /// Hash of the states of every drone, the tick and the RNG (bit patterns; for
-  /// determinism tests and replay divergence checks).
+  /// Hash of the states of every drone, the tick and the RNG, and of the sensors when any
+  /// is enabled (bit patterns; for determinism tests and replay divergence checks).
   uint64_t StateHash() const;
   Rng& rng() { return rng_; }
 
  private:
   int Check(int drone) const;
   void SetNewCommand(int drone, control::Command cmd);
+  sensors::SensorTruth TruthOf(int drone, const Eigen::Vector3d& a_W, double time_s) const;
+  int64_t tick_ns() const { return sensors::ToNanos(physics_.tick_s()); }
+  void FlushDroneSensors(int drone);
   void StepDrones(int64_t begin, int64_t end);
   void DetectDroneOverlaps(double now);
 
@@ -223,6 +259,7 @@ class World {
   physics::PhysicsParams physics_;
   ThreadPool* pool_ = nullptr;
   bool drone_collisions_ = true;
+  uint64_t seed_ = 0;
   Rng rng_;
   int64_t tick_ = 0;
   // Per drone (index = drone id).
@@ -236,6 +273,9 @@ class World {
   std::vector<uint8_t> box_touching_;   // touching a box (below crash speed) in the last tick
   std::vector<CollisionInfo> collisions_;  // latest collision per drone
   std::vector<std::string> names_;
+  sensors::SensorSettings sensor_settings_;      // all sensors off by default
+  bool sensors_on_ = false;                      // sensor_settings_.any_enabled()
+  std::vector<sensors::DroneSensorState> sensor_states_;  // per drone when sensors_on_
   // Scratch of one tick (allocated in AddDrone, not in Step).
   std::vector<physics::ContactEvent> tick_events_;
   std::vector<uint8_t> was_landed_;

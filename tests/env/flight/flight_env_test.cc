@@ -664,5 +664,140 @@ TEST(FlightFeasibility, APDControllerOnTheRatesLevelReachesAndHoldsTheGoal) {
   std::printf("rates-level PD controller: %d / 50 successes\n", wins);
 }
 
+
+// ------------------------------------------------------------------------------ sensors
+
+FlightConfig Noisy(bool noise = true) {
+  FlightConfig c;
+  c.observation.sensors = "noisy";
+  c.sensors.noise = noise;
+  return c;
+}
+
+TEST(FlightSensors, ConfigKeysAndErrors) {
+  EXPECT_EQ(FlightConfig{}.observation.sensors, "truth");
+  EXPECT_TRUE(FlightConfig{}.sensors.imu.enabled);
+  EXPECT_TRUE(FlightConfig{}.sensors.gps.enabled);
+  EXPECT_NE(ErrorOf("[observation]\nsensors = \"perfect\"").find("observation.sensors"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[sensors.gps]\nupdate_frequency = 0.0").find("sensors.gps.update_frequency"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("[sensors.imu]\narw = 1.0").find("sensors.imu.arw"), std::string::npos);
+  EXPECT_EQ(ErrorOf("[observation]\nsensors = \"noisy\"\n[sensors.gps]\nupdate_latency = 0.1"), "");
+  FlightConfig c = Noisy();
+  c.sensors.gps.velocity_noise_sigma = 0.2;
+  const FlightConfig back = config::FromString<FlightConfig>(config::ToTomlString(c), "resolved.toml");
+  EXPECT_EQ(back.observation.sensors, "noisy");
+  EXPECT_EQ(back.sensors.gps.velocity_noise_sigma, 0.2);
+  EXPECT_NE(MakeEnvSpec(c).description.find("noisy on-board sensors"), std::string::npos);
+  EXPECT_NE(MakeEnvSpec(c).obs[kBodyRates].description.find("IMU gyro"), std::string::npos);
+}
+
+TEST(FlightSensors, NoisyWithNoiseOffIsTheTruthBitForBit) {
+  FlightEnv truth{FlightConfig{}}, ideal{Noisy(/*noise=*/false)};
+  Rng r1(8, 0), r2(8, 0);
+  truth.Reset(r1);
+  ideal.Reset(r2);
+  Obs a(truth.spec()), b(ideal.spec());
+  for (int t = 0; t < 200 && !truth.done(); ++t) {
+    const std::vector<float> act = Act(0.2f * std::sin(0.1f * t), 0.1f, -0.1f, 0.05f);
+    truth.Step(act);
+    ideal.Step(act);
+    truth.WriteObservation(a.view);
+    ideal.WriteObservation(b.view);
+    ASSERT_EQ(a.data, b.data) << "tick " << t;
+  }
+}
+
+TEST(FlightSensors, NoisyObservationCarriesTheSensorNoise) {
+  const FlightConfig c = Noisy();
+  FlightEnv env(c);
+  Rng rng(3, 0);
+  env.Reset(rng);
+  Obs o(env.spec());
+  std::vector<double> dw, dp;
+  for (int t = 0; t < 250 && !env.done(); ++t) {
+    env.Step(Act(0, 0, 0, 0));
+    env.WriteObservation(o.view);
+    ExpectInBounds(env.spec(), o);
+    const physics::QuadrotorState& x = env.world().state(0);
+    dw.push_back(o.data[kBodyRates][0] - x.w_WB_B.x());
+    dp.push_back(o.data[kGoalError][0] - (env.goal() - x.p_WB).x());
+    // The sensors read what the world's API returns.
+    EXPECT_EQ(o.data[kBodyRates][1], static_cast<float>(env.world().ReadImu(0).angular_velocity_B.y()));
+  }
+  ASSERT_GT(dw.size(), 100u);
+  auto rms = [](const std::vector<double>& xs) {
+    double s = 0;
+    for (double x : xs) s += x * x;
+    return std::sqrt(s / static_cast<double>(xs.size()));
+  };
+  const double gyro_sigma = c.sensors.imu.gyro_arw_si() / std::sqrt(c.tick_s());
+  EXPECT_NEAR(rms(dw), gyro_sigma, 0.2 * gyro_sigma);
+  // GPS: 0.1 m white noise plus 0.2 s of latency on a slowly moving drone.
+  EXPECT_GT(rms(dp), 0.05);
+  EXPECT_LT(rms(dp), 0.5);
+}
+
+TEST(FlightSensors, SameRngSameNoisyEpisodeOtherRngOther) {
+  FlightEnv a(Noisy()), b(Noisy());
+  Rng r1(4, 0), r2(4, 0);
+  a.Reset(r1);
+  b.Reset(r2);
+  for (int t = 0; t < 50; ++t) {
+    a.Step(Act(0.1f, 0, 0, 0));
+    b.Step(Act(0.1f, 0, 0, 0));
+  }
+  EXPECT_EQ(a.StateHash(), b.StateHash());
+  // Same start (ResetTo) but another sensor seed through Reset: other readings.
+  FlightEnv c(Noisy()), d(Noisy());
+  Rng r3(4, 0), r4(4, 0);
+  c.Reset(r3);
+  d.Reset(r4);
+  const physics::QuadrotorState s0 = c.world().state(0);
+  c.ResetTo(s0, c.goal());
+  d.ResetTo(s0, c.goal());
+  EXPECT_EQ(c.world().ReadGps(0).p_W, d.world().ReadGps(0).p_W) << "ResetTo uses a fixed seed";
+  Rng r5(4, 1);
+  d.Reset(r5);
+  d.ResetTo(s0, c.goal());
+  EXPECT_EQ(c.StateHash(), d.StateHash()) << "ResetTo depends on its arguments only";
+}
+
+TEST(FlightSensors, NoisyStepResetAndWriteObservationAllocateNothing) {
+  FlightEnv env(Noisy());
+  Obs o(env.spec());
+  Rng rng(2, 0);
+  env.Reset(rng);
+  const std::vector<float> a = Act(0.2f, -0.1f, 0.05f, 0.3f);
+  const int64_t before = g_allocations.load();
+  for (int t = 0; t < 700; ++t) {
+    if (env.done()) env.Reset(rng);
+    env.Step(a);
+    env.WriteObservation(o.view);
+    (void)env.StateHash();
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(FlightSensors, VelocityControllerOnNoisyObservationsStaysNearTheGoal) {
+  FlightConfig c = Noisy();
+  c.action.level = "velocity";
+  FlightEnv env(c);
+  Obs o(env.spec());
+  for (int e = 0; e < 10; ++e) {
+    Rng rng(2024, static_cast<uint64_t>(e));
+    env.Reset(rng);
+    StepOutcome out;
+    while (!out.terminated && !out.truncated) {
+      env.WriteObservation(o.view);
+      out = env.Step(VelocityController(o, c));
+    }
+    const EpisodeStats s = env.Episode();
+    EXPECT_EQ(s.extra[kCrashedStat], 0.0) << "episode " << e;
+    EXPECT_LT(s.extra[kFinalDistanceStat], 0.2) << "episode " << e;  // truth: ~0.001 m
+  }
+}
+
 }  // namespace
 }  // namespace counterswarm::env::flight

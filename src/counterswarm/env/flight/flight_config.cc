@@ -21,6 +21,14 @@ const char* ActionLevelName(ActionLevel level) {
   return "?";
 }
 
+ObservationSource ParseObservationSource(const std::string& name) {
+  if (name == "truth") return ObservationSource::kTruth;
+  if (name == "noisy") return ObservationSource::kNoisy;
+  throw Error(fmt::format("observation.sensors must be one of truth, noisy; got '{}'", name));
+}
+
+void FlightObservationConfig::Validate() const { ParseObservationSource(sensors); }
+
 namespace {
 
 bool Finite(double x) { return std::isfinite(x); }
@@ -88,6 +96,8 @@ void FlightConfig::Validate() const {
   physics.Validate();
   control.Validate();
   action.Validate();
+  observation.Validate();
+  sensors.Validate();
   reward.Validate();
   CheckPositive(approach_s, "approach_s", "s");
   CheckPositive(hold_s, "hold_s", "s");

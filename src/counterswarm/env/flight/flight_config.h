@@ -10,6 +10,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/control/cascade.h"
 #include "counterswarm/physics/dynamics.h"
+#include "counterswarm/world/sensors/sensor_params.h"
 
 namespace counterswarm::env::flight {
 
@@ -54,6 +55,40 @@ struct FlightActionConfig {
   }
   void Validate() const;
 };
+
+/// Where the observation comes from (config key observation.sensors).
+enum class ObservationSource {
+  kTruth,  // "truth": the ground-truth state (default)
+  kNoisy,  // "noisy": the on-board sensors of [sensors] (AirSim's models, docs/sensors.md)
+};
+
+/// Parses "truth" | "noisy"; throws Error naming the valid choices.
+ObservationSource ParseObservationSource(const std::string& name);
+
+/// What the policy sees (section [observation]).
+struct FlightObservationConfig {
+  // "truth": goal_error, velocity, rotation and body_rates from the ground-truth state.
+  // "noisy": from the drone's sensors ([sensors]): goal_error = goal - GPS position,
+  // velocity = GPS velocity, body_rates = IMU gyro, rotation = IMU orientation (ground truth
+  // in AirSim's IMU); a sensor that is not enabled leaves its fields at the truth. Rewards,
+  // terminations and the success metric always use the truth.
+  std::string sensors = "truth";
+
+  template <class V>
+  void Visit(V& v) {
+    v("sensors", sensors);
+  }
+  void Validate() const;
+};
+
+/// The flight env's sensors: AirSim's IMU and GPS on (the two the observation reads),
+/// barometer and magnetometer off. Used only with observation.sensors = "noisy".
+inline world::sensors::SensorSettings DefaultFlightSensors() {
+  world::sensors::SensorSettings s;
+  s.imu.enabled = true;
+  s.gps.enabled = true;
+  return s;
+}
 
 /// Per-tick reward (section [reward]); see the card: with e = goal − p, v, ω the body rates
 /// and a the applied (clipped) action,
@@ -126,11 +161,16 @@ struct FlightConfig {
   double ground_height_m = 0.1;
 
   FlightActionConfig action;
+  FlightObservationConfig observation;
   FlightRewardConfig reward;
   // World physics (docs/physics.md; tick = substep_s · substeps_per_tick = 20 ms = 50 Hz).
   physics::PhysicsParams physics;
   // Cascade gains (docs/control.md): used by the rates and velocity levels.
   control::CascadeParams control;
+  // On-board sensors (docs/sensors.md; the world's [sensors] keys), read by the observation
+  // when observation.sensors = "noisy". Each Reset restarts them hot (GPS converged, every
+  // output valid) with streams seeded from the Reset's Rng.
+  world::sensors::SensorSettings sensors = DefaultFlightSensors();
 
   template <class V>
   void Visit(V& v) {
@@ -152,9 +192,11 @@ struct FlightConfig {
     v("bounds_max_m", bounds_max_m);
     v("ground_height_m", ground_height_m);
     v.Section("action", action);
+    v.Section("observation", observation);
     v.Section("reward", reward);
     v.Section("physics", physics);
     v.Section("control", control);
+    v.Section("sensors", sensors);
   }
   /// Throws Error naming the key, the value and what was expected.
   void Validate() const;

@@ -59,23 +59,37 @@ EnvSpec MakeEnvSpec(const FlightConfig& config) {
   spec.description = fmt::format(
       "Fly one {} quadrotor (real physics + SimpleFlight cascade, {:g} Hz) from a random "
       "start to a random goal and hold it: {:g} s approach + {:g} s hold; success = within "
-      "{:g} m of the goal below {:g} m/s, {:g} s into the hold phase. Action level: {}.",
+      "{:g} m of the goal below {:g} m/s, {:g} s into the hold phase. Action level: {}. "
+      "Observation: {}.",
       config.airframe, 1.0 / config.tick_s(), config.approach_s, config.hold_s,
       config.success_distance_m, config.success_speed_mps, config.success_after_s,
-      config.action.level);
+      config.action.level,
+      ParseObservationSource(config.observation.sensors) == ObservationSource::kNoisy
+          ? "noisy on-board sensors (AirSim's IMU/GPS models)"
+          : "ground truth");
   spec.agents_per_env = 1;
   spec.teams = {"drone"};
   spec.team_of = {0};
   const std::vector<float> inf3_lo(3, -kInf), inf3_hi(3, kInf);
+  const bool noisy = ParseObservationSource(config.observation.sensors) == ObservationSource::kNoisy;
+  const auto& sn = config.sensors;
+  const char* gps = noisy && sn.gps.enabled ? " (GPS: noisy, delayed)" : "";
+  const char* imu = noisy && sn.imu.enabled ? " (IMU)" : "";
   spec.obs.push_back({"goal_error", FieldKind::kVector, {3}, inf3_lo, inf3_hi, "m",
-                      "goal - position, world ENU (x east, y north, z up)", "", ""});
+                      fmt::format("goal - position{}, world ENU (x east, y north, z up)", gps),
+                      "", ""});
   spec.obs.push_back({"velocity", FieldKind::kVector, {3}, inf3_lo, inf3_hi, "m/s",
-                      "linear velocity, world ENU", "", ""});
+                      fmt::format("linear velocity{}, world ENU", gps), "", ""});
   spec.obs.push_back({"rotation", FieldKind::kVector, {9}, std::vector<float>(9, -1.f),
                       std::vector<float>(9, 1.f), "1",
-                      "R_WB row-major (columns = body x fwd, y left, z up in world)", "", ""});
+                      fmt::format("R_WB row-major{} (columns = body x fwd, y left, z up in world)",
+                                  imu),
+                      "", ""});
   spec.obs.push_back({"body_rates", FieldKind::kVector, {3}, inf3_lo, inf3_hi, "rad/s",
-                      "angular velocity in the body frame (FLU: roll, pitch, yaw rate)", "", ""});
+                      fmt::format("angular velocity in the body frame{} (FLU: roll, pitch, yaw "
+                                  "rate)",
+                                  noisy && sn.imu.enabled ? " (IMU gyro: noisy)" : ""),
+                      "", ""});
   spec.obs.push_back({"prev_action", FieldKind::kVector, {kFlightActionDim},
                       std::vector<float>(kFlightActionDim, -1.f),
                       std::vector<float>(kFlightActionDim, 1.f), "1",
@@ -108,6 +122,7 @@ EnvSpec MakeEnvSpec(const FlightConfig& config) {
 FlightEnv::FlightEnv(const FlightConfig& config)
     : config_(config),
       level_(ParseActionLevel(config.action.level)),
+      noisy_(ParseObservationSource(config.observation.sensors) == ObservationSource::kNoisy),
       spec_(MakeEnvSpec(config)),
       // The world's own rng is never drawn from (no SpawnInRegions): all randomness comes
       // from the Rng passed to Reset.
@@ -122,6 +137,7 @@ FlightEnv::FlightEnv(const FlightConfig& config)
                   physics::HoveringState(airframe, Eigen::Vector3d(0, 0, 1), 0.0), "drone");
   max_ticks_ = config_.max_ticks();
   success_tick_ = config_.success_tick();
+  if (noisy_) world_.ConfigureSensors(config_.sensors);
 }
 
 void FlightEnv::Reset(Rng& rng) {
@@ -139,6 +155,7 @@ void FlightEnv::Reset(Rng& rng) {
   s.v_WB = v;
   s.w_WB_B = w;
   world_.SetDroneState(0, s);
+  if (noisy_) world_.ResetSensors(0, rng.NextU64(), /*hot=*/true);
   goal_ = goal;
   StartEpisode();
 }
@@ -146,6 +163,7 @@ void FlightEnv::Reset(Rng& rng) {
 void FlightEnv::ResetTo(const physics::QuadrotorState& state, const Eigen::Vector3d& goal) {
   ThrowUnless(goal.allFinite(), "FlightEnv::ResetTo: non-finite goal");
   world_.SetDroneState(0, state);
+  if (noisy_) world_.ResetSensors(0, /*seed=*/0, /*hot=*/true);
   goal_ = goal;
   StartEpisode();
 }
@@ -264,13 +282,31 @@ void FlightEnv::WriteObservation(const ObsView& out) const {
     const float f = static_cast<float>(v);
     *dst = std::isfinite(f) ? f : 0.f;
   };
-  const Eigen::Vector3d e = goal_ - x.p_WB;
+  // The truth, or what the sensors read (a sensor that is off leaves the truth).
+  const Eigen::Vector3d* p = &x.p_WB;
+  const Eigen::Vector3d* v = &x.v_WB;
+  const Eigen::Vector3d* w = &x.w_WB_B;
+  const Eigen::Quaterniond* q = &x.q_WB;
+  if (noisy_) {
+    const auto& sn = world_.sensor_settings();
+    if (sn.gps.enabled) {
+      const world::sensors::GpsReading& gps = world_.ReadGps(0);
+      p = &gps.p_W;
+      v = &gps.v_W;
+    }
+    if (sn.imu.enabled) {
+      const world::sensors::ImuReading& imu = world_.ReadImu(0);
+      w = &imu.angular_velocity_B;
+      q = &imu.orientation;
+    }
+  }
+  const Eigen::Vector3d e = goal_ - *p;
   for (int k = 0; k < 3; ++k) {
     put(&out[kGoalError][k], e[k]);
-    put(&out[kVelocity][k], x.v_WB[k]);
-    put(&out[kBodyRates][k], x.w_WB_B[k]);
+    put(&out[kVelocity][k], (*v)[k]);
+    put(&out[kBodyRates][k], (*w)[k]);
   }
-  const Eigen::Matrix3d R = x.q_WB.normalized().toRotationMatrix();
+  const Eigen::Matrix3d R = q->normalized().toRotationMatrix();
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) {
       float* dst = &out[kRotation][3 * i + j];

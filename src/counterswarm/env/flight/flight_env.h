@@ -39,6 +39,13 @@
 //                    [-1, 1]
 //   Every number is finite (a non-finite one would be written as 0; the physics never lets
 //   one through) and rotation entries are clamped to [-1, 1].
+//   observation.sensors = "noisy" (default "truth"): the same fields from the drone's
+//   on-board sensors ([sensors], docs/sensors.md; AirSim's IMU and GPS by default):
+//   goal_error = g − GPS position, velocity = GPS velocity (0.1 m / 0.05 m/s white noise,
+//   0.2 s latency), body_rates = IMU gyro (white noise + bias random walk), rotation = IMU
+//   orientation (ground truth, as AirSim's IMU). Each Reset restarts the sensors hot (a GPS
+//   fix at once) with streams seeded by one draw from the Reset's Rng after the draws
+//   above; ResetTo uses a fixed seed. Rewards, terminations and success use the truth.
 // Episode statistics: extra = final_distance_m, final_speed_mps (at the episode's end),
 //   success (0/1), crashed (0/1, invalid states included).
 #pragma once
@@ -102,6 +109,7 @@ class FlightEnv final : public Env {
 
   FlightConfig config_;
   ActionLevel level_;
+  bool noisy_ = false;  // observation.sensors == "noisy"
   EnvSpec spec_;
   world::World world_;
   double hover_ = 0.0;
