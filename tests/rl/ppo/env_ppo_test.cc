@@ -10,6 +10,7 @@
 #include "support/temp_dir.h"
 #include "counterswarm/common/check.h"
 #include "counterswarm/common/config.h"
+#include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/metrics_csv.h"
 
 namespace counterswarm::rl::ppo {
@@ -189,6 +190,11 @@ TEST(TrainEnv, TrainsResumesAndEvaluatesAPerimeterRunByName) {
   const auto table = io::ReadMetricsCsv(out / "metrics.csv");
   EXPECT_EQ(table.rows.size(), 2u);
   EXPECT_NO_THROW(table.Column("interdictions"));  // the env's episode statistic
+  // meta.json says what ran the networks (a speed number depends on it).
+  const auto meta = nlohmann::json::parse(io::ReadFile(out / "meta.json"));
+  EXPECT_EQ(meta["backend"], "fused");
+  EXPECT_GE(meta["learner_threads"].get<int>(), 1);
+  EXPECT_EQ(meta["env_threads"], 1);
   c.run.total_env_steps = 384;
   EXPECT_EQ(TrainEnv(c, out, true, "test", false).env_steps, 384);
   Policy p = Policy::Load(out / "checkpoints" / "latest.ckpt");

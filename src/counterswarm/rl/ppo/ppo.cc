@@ -793,6 +793,10 @@ TrainSummary TrainPpoRun(Ppo& ppo, const rl::TrainerOptions& options, const RunC
   nlohmann::json m = meta;
   m["seed"] = run.seed;
   m["torch_threads"] = run.torch_threads;
+  // What ran the networks and on how many threads (the numbers a speed claim depends on).
+  m["backend"] = ppo.fused_learner() != nullptr ? "fused" : "torch";
+  m["learner_threads"] = ppo.fused_learner() != nullptr ? ppo.fused_learner()->threads() : 0;
+  m["env_threads"] = run.env_threads;
   m["resumed_from_env_steps"] = ppo.env_steps();
   dir.UpdateMeta(m);
   const TrainSummary summary = rl::RunTrainer(ppo, options, out, resume ? &resumed : nullptr);
