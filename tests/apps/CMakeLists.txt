@@ -402,6 +402,33 @@ if(TARGET cs_rl_ppo)
               --expect-file "eval_episodes.csv:csv=episode,team_reward,length,win,loss,final_distance_m"
               -- eval ${runs}/flight-eval --episodes 6)
   set_tests_properties(cli_eval_flight PROPERTIES FIXTURES_REQUIRED flight_run)
+  # The dogfight league: two tiny generations, the tournament, a match with replays, bad input.
+  set(dogfight ${runs}/dogfight/run)
+  cs_cli_test(cli_dogfight_train --expect-output "^dogfight train: 2 generation\\(s\\) of 3000 env steps, pool g1, g2"
+              --out-dir ${dogfight} --expect-file config.toml:file --expect-file meta.json:meta
+              --expect-file league.json:json --expect-file generations/g1/metrics.csv:metrics
+              --expect-file generations/g2/policy.ckpt:file
+              --expect-file generations/g2/replays/vs_g1.json:replay=dogfight
+              -- dogfight train --config ${CMAKE_SOURCE_DIR}/configs/dogfight-quick.toml
+                 --set league.generations=2 --set league.steps_per_generation=3000
+                 --set sac.learning_starts=500 --set env.episode_s=5.0 --quiet --out ${dogfight})
+  set_tests_properties(cli_dogfight_train PROPERTIES FIXTURES_SETUP dogfight_run)
+  cs_cli_test(cli_dogfight_eval --expect-output "^dogfight eval: 4 players, 4 episodes per ordered pair"
+              --expect-output "^random +0 "
+              --out-dir ${runs}/dogfight-eval --copy-from ${dogfight}
+              --expect-file eval/tournament.json:json
+              --expect-file "eval/pairs.csv:csv=trainee,trainer,episodes,wins,losses,draws"
+              -- dogfight eval ${runs}/dogfight-eval --episodes 4)
+  cs_cli_test(cli_dogfight_play --expect-output "^dogfight play: g2 \\(trainee\\) vs scripted"
+              --out-dir ${runs}/dogfight-play --expect-file replays/episode_0001.json:replay=dogfight
+              -- dogfight play g2 scripted --run ${dogfight} --episodes 2 --out ${runs}/dogfight-play)
+  set_tests_properties(cli_dogfight_eval cli_dogfight_play PROPERTIES FIXTURES_REQUIRED dogfight_run)
+  cs_cli_test(cli_dogfight_bad_delta ${bad} --expect-stderr "^counterswarm: error: .*league.delta must be in \\[0, 1\\]"
+              --out-dir ${runs}/dogfight-bad --expect-no-file "*"
+              -- dogfight train --set league.delta=2 --out ${runs}/dogfight-bad)
+  cs_cli_test(cli_dogfight_bad_health ${bad} --expect-stderr "^counterswarm: error: .*health"
+              --out-dir ${runs}/dogfight-bad-health --expect-no-file "*"
+              -- dogfight train --set env.generations=[{health=-1}] --out ${runs}/dogfight-bad-health)
   cs_cli_test(cli_train_bad_env ${bad} --expect-stderr "^counterswarm: error: .*unknown env 'warp'"
               --out-dir ${runs}/train-bad-env --expect-no-file "*"
               -- train --env warp --out ${runs}/train-bad-env)
@@ -471,6 +498,14 @@ foreach(preset ${cs_presets})
   elseif(preset MATCHES "^fly-")
     cs_cli_test(cli_preset_${id}_fly --out-dir ${out} --expect-file replays/flight.json:replay=fly
                 -- fly --settings ${file} --set fly.max_time_s=2 --out ${out})
+  elseif(preset MATCHES "^dogfight-")
+    if(TARGET cs_rl_league)
+      cs_cli_test(cli_preset_${id}_dogfight_train --out-dir ${out}
+                  --expect-file generations/g1/policy.ckpt:file
+                  -- dogfight train --config ${file} --set league.generations=1
+                     --set league.steps_per_generation=400 --set sac.learning_starts=100
+                     --set sac.num_envs=2 --quiet --out ${out})
+    endif()
   elseif(preset MATCHES "^missions/")
     cs_cli_test(cli_preset_${id}_fly --out-dir ${out} --expect-file replays/flight.json:replay=fly
                 -- fly --mission ${file} --set fly.max_time_s=2 --out ${out})

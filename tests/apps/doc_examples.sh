@@ -24,6 +24,9 @@ shrink() {
               s/--trials [0-9]+/--trials 1/; s/--agents [0-9,]+/--agents 10,20/;
               s/--sizes [0-9,]+/--sizes 3/' <<<"$c")
   case "$c" in
+    *" dogfight train "*)
+      c+=" --set league.generations=2 --set league.steps_per_generation=300"
+      c+=" --set sac.learning_starts=50 --set sac.num_envs=1 --set sac.hidden=16 --quiet" ;;
     *" perimeter train "* | *" train "*)
       c+=" --set ppo.num_envs=1 --set ppo.rollout_steps=16 --set ppo.minibatch_size=64 --quiet"
       [[ $c == *--steps* ]] || c+=" --steps 16" ;;

@@ -1,2 +1,2 @@
 # One folder per algorithm, mirroring src/counterswarm/rl/ (same list as there).
-cs_add_modules(core ppo sac)
+cs_add_modules(core ppo sac league)

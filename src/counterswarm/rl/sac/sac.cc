@@ -250,13 +250,11 @@ void Sac::Tick() {
   }
 }
 
-IterationInfo Sac::Iterate(io::MetricsRow* row) {
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  const int64_t env0 = env_steps_, agent0 = agent_steps_;
-  for (int t = 0; t < config_.ticks_per_iteration; ++t) Tick();
-  ++iteration_;
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+void Sac::RunTicks(int ticks) {
+  for (int t = 0; t < ticks; ++t) Tick();
+}
+
+void Sac::WriteMetrics(io::MetricsRow* row) {
   const double k = s_n_ > 0 ? 1.0 / static_cast<double>(s_n_) : 0.0;
   row->Set("critic_loss", s_critic_ * k);
   row->Set("actor_loss", s_actor_ * k);
@@ -268,8 +266,37 @@ IterationInfo Sac::Iterate(io::MetricsRow* row) {
   row->Set("buffer_size", static_cast<double>(replay_.size()));
   s_critic_ = s_actor_ = s_alpha_ = s_alpha_loss_ = s_logp_ = s_q_ = 0;
   s_n_ = 0;
+}
+
+IterationInfo Sac::Iterate(io::MetricsRow* row) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int64_t env0 = env_steps_, agent0 = agent_steps_;
+  RunTicks(config_.ticks_per_iteration);
+  ++iteration_;
+  WriteMetrics(row);
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   // Acting, stepping and updating interleave tick by tick; the split is not timed.
   return {env_steps_ - env0, agent_steps_ - agent0, seconds, 0.0};
+}
+
+void Sac::LoadNetworks(const fused::SacLearner& from) {
+  const fused::SacConfig& a = from.config();
+  const fused::SacConfig& b = learner_.config();
+  ThrowUnless(a.obs_dim == b.obs_dim && a.act_dim == b.act_dim && a.hidden == b.hidden &&
+                  a.hidden_layers == b.hidden_layers,
+              "cannot start from networks of obs {} / action {} / {}×{} hidden: this learner's "
+              "are {} / {} / {}×{}",
+              a.obs_dim, a.act_dim, a.hidden_layers, a.hidden, b.obs_dim, b.act_dim,
+              b.hidden_layers, b.hidden);
+  std::memcpy(learner_.actor_params(), from.actor_params(),
+              from.actor_table().size() * sizeof(float));
+  std::memcpy(learner_.critic_params(), from.critic_params(),
+              from.critic_table().size() * sizeof(float));
+  std::memcpy(learner_.target_params(), from.target_params(),
+              from.critic_table().size() * sizeof(float));
+  learner_.set_log_alpha(from.log_alpha());
+  learner_.RefreshCopies();
 }
 
 std::vector<std::pair<int64_t, env::EpisodeStats>> Sac::TakeFinishedEpisodes() {
@@ -392,6 +419,35 @@ void Sac::LoadFrom(const io::Checkpoint& checkpoint, const std::string& what) {
   rng_.Seed(seed_, 0x5AC0'0000ull + static_cast<uint64_t>(env_steps_));
   batch_->Reset(storage_.buffers());
   Flatten(storage_.buffers().obs, &flat_obs_);
+}
+
+std::unique_ptr<fused::SacLearner> LearnerFromCheckpoint(const io::Checkpoint& checkpoint,
+                                                         const std::string& what) {
+  try {
+    Reader r{checkpoint.Get("sac", what)};
+    ThrowUnless(r.I64() == kSacMagic, "not a SAC section (wrong magic)");
+    const int64_t od = r.I64(), ad = r.I64(), hidden = r.I64(), layers = r.I64();
+    ThrowUnless(od >= 1 && od <= 1'000'000 && ad >= 1 && ad <= 1000 && hidden >= 1 &&
+                    hidden <= 4096 && layers >= 1 && layers <= 8,
+                "network sizes out of range (obs {}, action {}, {}×{} hidden)", od, ad, layers,
+                hidden);
+    for (int k = 0; k < 5; ++k) r.I64();  // counters
+    r.F64();
+    fused::SacConfig c;
+    c.obs_dim = static_cast<int>(od);
+    c.act_dim = static_cast<int>(ad);
+    c.hidden = static_cast<int>(hidden);
+    c.hidden_layers = static_cast<int>(layers);
+    auto learner = std::make_unique<fused::SacLearner>(c);
+    r.Floats(learner->actor_params(), learner->actor_table().size(), "actor");
+    r.Floats(learner->critic_params(), learner->critic_table().size(), "critics");
+    r.Floats(learner->target_params(), learner->critic_table().size(), "target critics");
+    learner->set_log_alpha(static_cast<float>(r.F64()));
+    learner->RefreshCopies();
+    return learner;
+  } catch (const Error& e) {
+    throw Error(fmt::format("{}: {}", what, e.what()));
+  }
 }
 
 }  // namespace counterswarm::rl::sac

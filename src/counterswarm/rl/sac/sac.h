@@ -109,6 +109,16 @@ class Sac final : public Algorithm {
   void SaveTo(io::Checkpoint* checkpoint) const override;
   void LoadFrom(const io::Checkpoint& checkpoint, const std::string& what) override;
 
+  /// Runs `ticks` ticks (the body of Iterate, for callers that drive SAC tick by tick, such
+  /// as the league) ...
+  void RunTicks(int ticks);
+  /// ... and writes the algorithm's columns (update means since the last call) into `row`.
+  void WriteMetrics(io::MetricsRow* row);
+  /// Starts from another learner's networks (actor, critics, targets, log α; the Adam
+  /// states and the buffer stay fresh): a league generation from its predecessor. Throws
+  /// Error when the network sizes differ.
+  void LoadNetworks(const fused::SacLearner& from);
+
   /// Deterministic (tanh μ) or sampled actions of n flat observations, in [−1, 1].
   void Act(std::span<const float> obs, int64_t n, bool deterministic, std::span<float> actions);
   int obs_dim() const { return obs_dim_; }
@@ -152,5 +162,11 @@ class Sac final : public Algorithm {
 
 /// Builds the learner config of `config` for an env's dimensions.
 fused::SacConfig LearnerConfig(const SacConfig& config, int obs_dim, int act_dim);
+
+/// A learner with the networks (sizes and parameters, log α) of a checkpoint's "sac"
+/// section, e.g. to play a frozen generation. Throws Error naming `what` for a checkpoint
+/// without a valid SAC section.
+std::unique_ptr<fused::SacLearner> LearnerFromCheckpoint(const io::Checkpoint& checkpoint,
+                                                         const std::string& what);
 
 }  // namespace counterswarm::rl::sac

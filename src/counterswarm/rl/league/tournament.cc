@@ -1,0 +1,302 @@
+#include "counterswarm/rl/league/tournament.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "counterswarm/common/check.h"
+#include "counterswarm/env/dogfight/dogfight_env.h"
+#include "counterswarm/math/rotations.h"
+
+namespace counterswarm::rl::league {
+
+using env::dogfight::DogfightEnv;
+using env::dogfight::Termination;
+
+namespace {
+
+// Whether `attacker` got `victim` from behind: the victim's heading points away from it.
+bool FromBehind(const DogfightEnv& env, int attacker, int victim) {
+  const auto& v = env.world().state(victim);
+  const auto& a = env.world().state(attacker);
+  const double yaw = math::YawOf(v.q_WB);
+  const Eigen::Vector2d heading(std::cos(yaw), std::sin(yaw));
+  const Eigen::Vector2d to = (a.p_WB - v.p_WB).head<2>();
+  return heading.dot(to) < 0;
+}
+
+}  // namespace
+
+MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& config,
+                     int episodes, uint64_t seed) {
+  ThrowUnless(episodes >= 1, "a match needs at least one episode, got {}", episodes);
+  std::vector<std::unique_ptr<DogfightEnv>> envs;
+  const env::EnvSpec& spec = [&]() -> const env::EnvSpec& {
+    envs.push_back(std::make_unique<DogfightEnv>(config));
+    return envs[0]->spec();
+  }();
+  for (int k = 1; k < episodes; ++k) envs.push_back(std::make_unique<DogfightEnv>(config));
+  const int nf = static_cast<int>(spec.obs.size());
+  int od = 0;
+  for (const auto& f : spec.obs) od += static_cast<int>(f.size());
+  const int ad = spec.action.dim;
+  // Per env: one buffer per field (2 agents × size).
+  std::vector<std::vector<std::vector<float>>> fields(episodes);
+  std::vector<env::ObsView> views(episodes);
+  for (int k = 0; k < episodes; ++k) {
+    Rng rng(seed, static_cast<uint64_t>(k));
+    envs[k]->Reset(rng);
+    if (k % 2 == 1) envs[k]->Reset(rng);  // the second episode: spawn cubes swapped
+    fields[k].resize(nf);
+    views[k].num_fields = nf;
+    for (int f = 0; f < nf; ++f) {
+      fields[k][f].assign(2 * spec.obs[f].size(), 0.f);
+      views[k].field[f] = fields[k][f];
+    }
+  }
+  Rng noise(seed, 0xA7C4'0000ull);
+  MatchStats m;
+  std::vector<int> live;
+  std::vector<float> obs_a, obs_b, act_a, act_b, act(2 * ad);
+  for (;;) {
+    live.clear();
+    for (int k = 0; k < episodes; ++k) {
+      if (!envs[k]->done()) live.push_back(k);
+    }
+    if (live.empty()) break;
+    const size_t n = live.size();
+    obs_a.assign(n * od, 0.f);
+    obs_b.assign(n * od, 0.f);
+    for (size_t i = 0; i < n; ++i) {
+      const int k = live[i];
+      envs[k]->WriteObservation(views[k]);
+      int off = 0;
+      for (int f = 0; f < nf; ++f) {
+        const int64_t s = spec.obs[f].size();
+        std::copy_n(&fields[k][f][0], s, &obs_a[i * od + off]);
+        std::copy_n(&fields[k][f][s], s, &obs_b[i * od + off]);
+        off += static_cast<int>(s);
+      }
+    }
+    act_a.assign(n * ad, 0.f);
+    act_b.assign(n * ad, 0.f);
+    a.Act(obs_a, static_cast<int64_t>(n), noise, act_a);
+    b.Act(obs_b, static_cast<int64_t>(n), noise, act_b);
+    for (size_t i = 0; i < n; ++i) {
+      DogfightEnv& e = *envs[live[i]];
+      std::copy_n(&act_a[i * ad], ad, act.begin());
+      std::copy_n(&act_b[i * ad], ad, act.begin() + ad);
+      e.Step(act);
+      if (!e.done()) continue;
+      const Termination t = e.termination();
+      const int c = static_cast<int>(t);
+      if (c >= 1 && c <= 7) ++m.cases[c - 1];
+      if (t == Termination::kTrainerCrash || t == Termination::kTraineeInterdicts) {
+        ++m.wins;
+      } else if (t == Termination::kTraineeCrash || t == Termination::kTrainerInterdicts) {
+        ++m.losses;
+      } else {
+        ++m.draws;
+      }
+      const double sep = (e.world().state(0).p_WB - e.world().state(1).p_WB).norm();
+      if (t == Termination::kTraineeInterdicts || t == Termination::kBothInterdict) {
+        ++m.trainee_kills;
+        m.trainee_kills_behind += FromBehind(e, 0, 1);
+        m.trainee_kill_separation += sep;
+      }
+      if (t == Termination::kTrainerInterdicts || t == Termination::kBothInterdict) {
+        ++m.trainer_kills;
+        m.trainer_kills_behind += FromBehind(e, 1, 0);
+        m.trainer_kill_separation += sep;
+      }
+      m.ticks += e.tick();
+    }
+  }
+  return m;
+}
+
+TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::vector<int>> past,
+                               const env::dogfight::DogfightConfig& config,
+                               const TournamentOptions& o) {
+  const int np = static_cast<int>(players.size());
+  ThrowUnless(np >= 2, "a tournament needs at least 2 players, got {}", np);
+  ThrowUnless(o.episodes_per_pair >= 2 && o.episodes_per_pair % 2 == 0,
+              "--episodes must be a positive even number (half with swapped sides), got {}",
+              o.episodes_per_pair);
+  ThrowUnless(past.size() == players.size(), "tournament: one past list per player");
+  env::dogfight::DogfightConfig ec = config;
+  ec.generation = o.generation;
+  TournamentResult r;
+  for (Player* p : players) r.players.push_back(p->name());
+  r.past = past;
+  auto square = [np](auto v) { return std::vector(np, std::vector(np, v)); };
+  r.wins = r.losses = r.draws = square(int64_t{0});
+  r.cases = square(std::array<int64_t, 7>{});
+  std::vector<std::vector<int64_t>> trainer_rule_wins = square(int64_t{0});
+  std::vector<int64_t> kills(np, 0), behind(np, 0), ticks(np, 0), games(np, 0);
+  std::vector<double> kill_sep(np, 0);
+  for (int i = 0; i < np; ++i) {
+    for (int j = 0; j < np; ++j) {
+      if (i == j) continue;
+      const MatchStats m =
+          PlayMatch(*players[i], *players[j], ec, o.episodes_per_pair,
+                    HashCombine(o.seed, static_cast<uint64_t>(i) * 1000003 + j));
+      r.wins[i][j] = m.wins;
+      r.losses[i][j] = m.losses;
+      r.draws[i][j] = m.draws;
+      r.cases[i][j] = m.cases;
+      trainer_rule_wins[i][j] = m.wins;  // draws are the trainer's under training rules
+      kills[i] += m.trainee_kills;
+      behind[i] += m.trainee_kills_behind;
+      kill_sep[i] += m.trainee_kill_separation;
+      kills[j] += m.trainer_kills;
+      behind[j] += m.trainer_kills_behind;
+      kill_sep[j] += m.trainer_kill_separation;
+      ticks[i] += m.ticks;
+      ticks[j] += m.ticks;
+      games[i] += o.episodes_per_pair;
+      games[j] += o.episodes_per_pair;
+    }
+  }
+  const double per_pair = o.episodes_per_pair;
+  for (int i = 0; i < np; ++i) {
+    double s = 0;
+    for (int j : past[i]) s += trainer_rule_wins[i][j] / per_pair;
+    r.vs_past_win_rate.push_back(past[i].empty() ? NAN : s / static_cast<double>(past[i].size()));
+    r.kills.push_back(kills[i]);
+    r.kills_from_behind.push_back(kills[i] > 0 ? static_cast<double>(behind[i]) / kills[i] : NAN);
+    r.kill_separation_m.push_back(kills[i] > 0 ? kill_sep[i] / kills[i] : NAN);
+    r.episode_length.push_back(games[i] > 0 ? static_cast<double>(ticks[i]) / games[i] : NAN);
+  }
+
+  // Bradley–Terry on the 400-point scale: maximise Σ s_ij log σ(d) + (n − s_ij) log σ(−d),
+  // d = (R_i − R_j) ln10 / 400, by gradient ascent (the problem is concave).
+  const auto fit = [&](const std::vector<std::vector<double>>& score) {
+    std::vector<double> R(np, 0.0), g(np);
+    const double k = std::log(10.0) / 400.0;
+    for (int it = 0; it < 2000; ++it) {
+      std::fill(g.begin(), g.end(), 0.0);
+      for (int i = 0; i < np; ++i) {
+        for (int j = 0; j < np; ++j) {
+          if (i == j) continue;
+          // Both seatings count: i vs j in i's seat and j vs i in j's seat.
+          const double p = 1.0 / (1.0 + std::exp(-k * (R[i] - R[j])));
+          g[i] += score[i][j] - per_pair * p;
+          g[j] -= score[i][j] - per_pair * p;
+        }
+      }
+      double step = 0;
+      for (int i = 0; i < np; ++i) {
+        // Light ridge toward 0 keeps unbeaten / winless players finite.
+        const double d = 8.0 * (g[i] - 1e-3 * R[i]) / (per_pair * np);
+        R[i] += d;
+        step = std::max(step, std::abs(d));
+      }
+      if (step < 1e-6) break;
+    }
+    int anchor = -1;
+    for (int i = 0; i < np; ++i) {
+      if (players[i]->name() == "random") anchor = i;
+    }
+    double shift = 0;
+    if (anchor >= 0) {
+      shift = R[anchor];
+    } else {
+      for (double x : R) shift += x / np;
+    }
+    for (double& x : R) x -= shift;
+    return R;
+  };
+  std::vector<std::vector<double>> score(np, std::vector<double>(np, 0.0));
+  for (int i = 0; i < np; ++i) {
+    for (int j = 0; j < np; ++j) {
+      if (i != j) score[i][j] = r.wins[i][j] + 0.5 * r.draws[i][j];
+    }
+  }
+  r.elo = fit(score);
+  // Bootstrap: resample each ordered pair's episodes (multinomial over win/draw/loss).
+  std::vector<std::vector<double>> samples(np);
+  Rng rng(o.seed, 0xE10'0000ull);
+  for (int b = 0; b < o.bootstrap; ++b) {
+    std::vector<std::vector<double>> s(np, std::vector<double>(np, 0.0));
+    for (int i = 0; i < np; ++i) {
+      for (int j = 0; j < np; ++j) {
+        if (i == j) continue;
+        const double pw = r.wins[i][j] / per_pair, pd = r.draws[i][j] / per_pair;
+        for (int e = 0; e < o.episodes_per_pair; ++e) {
+          const double u = rng.Uniform();
+          s[i][j] += u < pw ? 1.0 : (u < pw + pd ? 0.5 : 0.0);
+        }
+      }
+    }
+    const std::vector<double> R = fit(s);
+    for (int i = 0; i < np; ++i) samples[i].push_back(R[i]);
+  }
+  for (int i = 0; i < np; ++i) {
+    auto& v = samples[i];
+    std::sort(v.begin(), v.end());
+    const auto at = [&](double q) {
+      return v.empty() ? NAN : v[std::min(v.size() - 1, static_cast<size_t>(q * v.size()))];
+    };
+    r.elo_low.push_back(at(0.025));
+    r.elo_high.push_back(at(0.975));
+  }
+  return r;
+}
+
+nlohmann::json TournamentResult::ToJson() const {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json ps = nlohmann::json::array();
+  for (size_t i = 0; i < players.size(); ++i) {
+    ps.push_back({{"name", players[i]},
+                  {"elo", num(elo[i])},
+                  {"elo_95", {num(elo_low[i]), num(elo_high[i])}},
+                  {"vs_past_win_rate", num(vs_past_win_rate[i])},
+                  {"kills", kills[i]},
+                  {"kills_from_behind", num(kills_from_behind[i])},
+                  {"kill_separation_m", num(kill_separation_m[i])},
+                  {"episode_length_ticks", num(episode_length[i])}});
+  }
+  return {{"players", ps}, {"wins", wins}, {"losses", losses}, {"draws", draws}};
+}
+
+std::string TournamentResult::PairsCsv() const {
+  std::string s = "trainee,trainer,episodes,wins,losses,draws";
+  for (int c = 1; c <= 7; ++c) s += fmt::format(",case_{}", c);
+  s += "\n";
+  for (size_t i = 0; i < players.size(); ++i) {
+    for (size_t j = 0; j < players.size(); ++j) {
+      if (i == j) continue;
+      s += fmt::format("{},{},{},{},{},{}", players[i], players[j],
+                       wins[i][j] + losses[i][j] + draws[i][j], wins[i][j], losses[i][j],
+                       draws[i][j]);
+      for (int c = 0; c < 7; ++c) s += fmt::format(",{}", cases[i][j][c]);
+      s += "\n";
+    }
+  }
+  return s;
+}
+
+std::string TournamentResult::PlayersCsv() const {
+  std::string s =
+      "player,elo,elo_low,elo_high,score,vs_past_win_rate,kills,kills_from_behind,"
+      "kill_separation_m,episode_length_ticks\n";
+  for (size_t i = 0; i < players.size(); ++i) {
+    double w = 0, d = 0, n = 0;
+    for (size_t j = 0; j < players.size(); ++j) {
+      if (i == j) continue;
+      w += wins[i][j] + losses[j][i];  // i's wins in both seats
+      d += draws[i][j] + draws[j][i];
+      n += wins[i][j] + losses[i][j] + draws[i][j] + wins[j][i] + losses[j][i] + draws[j][i];
+    }
+    s += fmt::format("{},{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{},{:.4f},{:.2f},{:.1f}\n", players[i],
+                     elo[i], elo_low[i], elo_high[i], n > 0 ? (w + 0.5 * d) / n : NAN,
+                     vs_past_win_rate[i], kills[i], kills_from_behind[i], kill_separation_m[i],
+                     episode_length[i]);
+  }
+  return s;
+}
+
+}  // namespace counterswarm::rl::league

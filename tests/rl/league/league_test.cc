@@ -1,0 +1,171 @@
+// A tiny league end to end (two short generations, resumed in between), the tournament's
+// bookkeeping and Elo, and the league's bad-input errors.
+#include "counterswarm/rl/league/league.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "counterswarm/common/config.h"
+#include "counterswarm/io/atomic_file.h"
+#include "counterswarm/io/checkpoint.h"
+#include "counterswarm/io/replay.h"
+#include "counterswarm/rl/league/player.h"
+#include "counterswarm/rl/league/tournament.h"
+#include "support/error_of.h"
+#include "support/temp_dir.h"
+
+namespace counterswarm::rl::league {
+namespace {
+
+namespace fs = std::filesystem;
+
+LeagueConfig Tiny(int generations) {
+  LeagueConfig c;
+  c.seed = 3;
+  c.league.generations = generations;
+  c.league.steps_per_generation = 3000;
+  c.league.metrics_every_episodes = 5;
+  c.sac.num_envs = 4;
+  c.sac.hidden = 32;
+  c.sac.batch_size = 32;
+  c.sac.learning_starts = 200;
+  c.sac.gradient_steps_per_sample = 0.25;
+  c.env.episode_s = 4.0;
+  return c;
+}
+
+TEST(League, TrainsGenerationsIntoAPoolAndResumesAfterTheFinishedOnes) {
+  counterswarm::testing::TempDir dir;
+  const fs::path out = dir.path() / "league";
+  RunLeague(Tiny(1), out, /*resume=*/false, "test", /*progress=*/false);
+  auto pool = ReadPool(out);
+  ASSERT_EQ(pool.size(), 1u);
+  EXPECT_EQ(pool[0].name, "g1");
+  const std::string g1_metrics = io::ReadFile(out / "generations/g1/metrics.csv");
+  EXPECT_NE(g1_metrics.find("n_trainee_interdicts"), std::string::npos);
+  EXPECT_NE(g1_metrics.find("opponent_generation"), std::string::npos);
+  // A second run with more generations continues: g1 is not trained again.
+  const LeagueSummary s = RunLeague(Tiny(2), out, /*resume=*/true, "test", false);
+  pool = ReadPool(out);
+  ASSERT_EQ(pool.size(), 2u);
+  EXPECT_EQ(pool[1].name, "g2");
+  EXPECT_EQ(pool[1].generation, 2);
+  EXPECT_EQ(io::ReadFile(out / "generations/g1/metrics.csv"), g1_metrics);
+  EXPECT_EQ(s.pool, (std::vector<std::string>{"g1", "g2"}));
+  // Sample replays of every generation, loadable by the project's reader.
+  for (const char* f : {"g1/replays/vs_random.json", "g1/replays/vs_scripted.json",
+                        "g2/replays/vs_g1.json"}) {
+    const io::Replay replay = io::LoadReplay(out / "generations" / f);
+    EXPECT_EQ(replay.env, "dogfight") << f;
+    EXPECT_EQ(replay.channels.at("health"), 1);
+    EXPECT_GT(replay.num_frames(), 1);
+  }
+  // Generation 2 started from generation 1's networks and trained on: they differ now.
+  auto p1 = LoadActorPlayer(out / pool[0].policy, 16, 4, true, "g1");
+  auto p2 = LoadActorPlayer(out / pool[1].policy, 16, 4, true, "g2");
+  std::vector<float> obs(16, 0.1f), a1(4), a2(4);
+  Rng rng(1);
+  p1->Act(obs, 1, rng, a1);
+  p2->Act(obs, 1, rng, a2);
+  EXPECT_NE(a1, a2);
+  // The policy files hold no replay buffer; a policy of other dimensions is refused.
+  const io::Checkpoint ck = io::ReadCheckpoint(out / pool[0].policy, "sac");
+  EXPECT_EQ(ck.Find("sac.replay"), nullptr);
+  EXPECT_NE(testing::ErrorOf([&] { LoadActorPlayer(out / pool[0].policy, 22, 4, true, "x"); })
+                .find("takes 16 observation numbers to 4 actions; this arena needs 22"),
+            std::string::npos);
+  // A corrupt policy is reported, never used.
+  std::string bytes = io::ReadFile(out / pool[0].policy);
+  bytes[bytes.size() - 3] ^= 0x55;
+  io::AtomicWriteFile(dir.path() / "bad.ckpt", bytes);
+  EXPECT_NE(testing::ErrorOf([&] { LoadActorPlayer(dir.path() / "bad.ckpt", 16, 4, true, "x"); })
+                .find("checksum"),
+            std::string::npos);
+  // Starting over the same directory without --resume is refused.
+  EXPECT_NE(testing::ErrorOf([&] { RunLeague(Tiny(2), out, false, "test", false); })
+                .find("already holds a league"),
+            std::string::npos);
+}
+
+// A kill after the last checkpoint of a generation but before it was frozen: --resume
+// continues from latest.ckpt (no metrics row twice) and freezes the same networks.
+TEST(League, ResumesAGenerationKilledBeforeItWasFrozen) {
+  counterswarm::testing::TempDir dir;
+  const fs::path out = dir.path() / "league";
+  RunLeague(Tiny(1), out, false, "test", false);
+  const std::string policy = io::ReadFile(out / "generations/g1/policy.ckpt");
+  const std::string metrics = io::ReadFile(out / "generations/g1/metrics.csv");
+  fs::remove(out / "generations/g1/policy.ckpt");
+  io::AtomicWriteFile(out / "league.json",
+                      R"({"format": "counterswarm-league", "version": 1, "generations": 1, "pool": []})");
+  RunLeague(Tiny(1), out, /*resume=*/true, "test", false);
+  EXPECT_EQ(io::ReadFile(out / "generations/g1/metrics.csv"), metrics);
+  const io::Checkpoint a = io::ParseCheckpoint(policy, "a", "sac");
+  const io::Checkpoint b = io::ReadCheckpoint(out / "generations/g1/policy.ckpt", "sac");
+  EXPECT_EQ(a.Get("sac", "a"), b.Get("sac", "b"));
+  ASSERT_EQ(ReadPool(out).size(), 1u);
+}
+
+TEST(League, BadConfigsAreRefusedBeforeTraining) {
+  counterswarm::testing::TempDir dir;
+  LeagueConfig c = Tiny(1);
+  c.league.delta = 1.5;
+  EXPECT_NE(testing::ErrorOf([&] { RunLeague(c, dir.path() / "a", false, "t", false); })
+                .find("league.delta must be in [0, 1]"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path() / "a" / "league.json"));
+  c = Tiny(1);
+  c.env.generations.clear();
+  EXPECT_THROW(RunLeague(c, dir.path() / "b", false, "t", false), Error);
+  EXPECT_FALSE(fs::exists(dir.path() / "b" / "league.json"));
+  const std::string e = testing::ErrorOf(
+      [] { config::FromString<LeagueConfig>("[league]\ngenerashuns = 3\n", "d.toml"); });
+  EXPECT_NE(e.find("league.generashuns"), std::string::npos) << e;
+  EXPECT_NE(testing::ErrorOf([&] { RunLeague(Tiny(1), dir.path() / "c", true, "t", false); })
+                .find("holds no league"),
+            std::string::npos);
+}
+
+TEST(Tournament, CountsEveryEpisodeRanksTheScriptedPilotAboveRandomAndIsSeeded) {
+  env::dogfight::DogfightConfig env;
+  auto random = MakeRandomPlayer();
+  auto random2 = MakeRandomPlayer("random2");
+  auto scripted = MakeScriptedPlayer(env);
+  TournamentOptions o;
+  o.episodes_per_pair = 10;
+  o.bootstrap = 50;
+  const std::vector<Player*> players = {random.get(), random2.get(), scripted.get()};
+  const std::vector<std::vector<int>> past = {{}, {0}, {0, 1}};
+  const TournamentResult r = RunTournament(players, past, env, o);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (i == j) continue;
+      EXPECT_EQ(r.wins[i][j] + r.losses[i][j] + r.draws[i][j], 10);
+      int64_t cases = 0;
+      for (auto c : r.cases[i][j]) cases += c;
+      EXPECT_EQ(cases, 10);
+    }
+  }
+  EXPECT_EQ(r.elo[0], 0.0) << "anchored at the random actor";
+  EXPECT_GT(r.elo[2], r.elo[1] + 100) << "the scripted pilot is stronger than random";
+  EXPECT_LE(r.elo_low[2], r.elo[2]);
+  EXPECT_GE(r.elo_high[2], r.elo[2]);
+  // Training rules: draws count as the trainer's, so only the trainee-seat wins count.
+  EXPECT_DOUBLE_EQ(r.vs_past_win_rate[2], (r.wins[2][0] / 10.0 + r.wins[2][1] / 10.0) / 2);
+  EXPECT_DOUBLE_EQ(r.vs_past_win_rate[1], r.wins[1][0] / 10.0);
+  EXPECT_TRUE(std::isnan(r.vs_past_win_rate[0]));
+  const TournamentResult again = RunTournament(players, past, env, o);
+  EXPECT_EQ(again.wins, r.wins);
+  EXPECT_EQ(again.elo, r.elo);
+  EXPECT_NE(r.PairsCsv().find("scripted,random,10,"), std::string::npos);
+  EXPECT_NE(testing::ErrorOf([&] {
+              TournamentOptions odd = o;
+              odd.episodes_per_pair = 3;
+              RunTournament(players, past, env, odd);
+            }).find("even"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace counterswarm::rl::league
