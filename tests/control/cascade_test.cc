@@ -169,6 +169,28 @@ TEST(Cascade, HeadlessKeepsHeadingWhileTranslating) {
   EXPECT_NEAR(s.x.v_WB.x(), 0.0, 0.05);
 }
 
+// A headless velocity does not depend on the heading while the drone turns to a new yaw
+// set-point (the dogfight turns every tick): before the tilt was taken in the set-point's
+// heading frame, flying +x at 5 m/s while the set-point jumped 1 rad ahead gave (1.2, 4.4)
+// m/s after a second (found by the dogfight pilot's tests).
+TEST(Cascade, HeadlessVelocityHoldsItsDirectionWhileTheHeadingTurns) {
+  for (double yaw : {0.3, 1.0, 2.5, -1.5}) {
+    Sim s;
+    s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 20), 0.0);
+    double worst_cross = 0;
+    for (int k = 0; k < 150; ++k) {
+      // The set-point keeps moving, as the dogfight's yaw actions move it.
+      const double sp = yaw * std::min(1.0, (k + 1) / 25.0);
+      s.Tick(Command::VelocityHeadless(Eigen::Vector3d(5, 0, 0), sp));
+      worst_cross = std::max(worst_cross, std::abs(s.x.v_WB.y()));
+    }
+    EXPECT_LT(worst_cross, 0.35) << "yaw " << yaw;
+    std::printf("yaw set-point %+.1f rad: largest cross-track speed %.3f m/s\n", yaw, worst_cross);
+    EXPECT_NEAR(s.x.v_WB.x(), 5.0, 0.4) << "yaw " << yaw;
+    EXPECT_NEAR(math::WrapAngle(math::YawOf(s.x.q_WB) - yaw), 0.0, 0.05) << "yaw " << yaw;
+  }
+}
+
 TEST(Cascade, VelocityWithYawRateTurns) {
   Sim s;
   s.x = physics::HoveringState(s.airframe, Eigen::Vector3d(0, 0, 10), 0);

@@ -270,20 +270,27 @@ physics::MotorCommand CascadeStep(const CascadeParams& params, CascadeState* st,
     return physics::MotorCommand{};
   }
 
-  const Eigen::Vector2d heading = math::HeadingOf(x.q_WB);
+  // The tilt is expressed in the heading frame the attitude target is built with: the
+  // current heading in yaw-rate mode, else the yaw set-point. (Tilting in the current
+  // heading while the target holds the set-point would turn the thrust by the yaw error:
+  // a headless velocity would swing while the drone turns.)
+  const Eigen::Vector2d heading_now = math::HeadingOf(x.q_WB);
+  if (!yaw_rate_mode && yaw_sp != st->yaw_setpoint_rad) {
+    st->yaw_setpoint_rad = yaw_sp;
+    st->q_yaw_setpoint = math::QuatFromYaw(yaw_sp);
+  }
+  const Eigen::Vector2d heading =
+      yaw_rate_mode ? heading_now
+                    : Eigen::Vector2d(std::cos(st->yaw_setpoint_rad), std::sin(st->yaw_setpoint_rad));
   const TiltThrottle tt =
       VelocityControllerStep(params.velocity, &st->velocity, v_cmd, x.v_WB, heading,
                              physics::HoverSignal(airframe), params.attitude.max_tilt_rad, dt);
   Eigen::Vector3d rates;
   if (yaw_rate_mode) {
     // Level the attitude about the current heading; the yaw rate is commanded directly.
-    rates = AttitudeControllerStepHeading(params.attitude, tt.roll_rad, tt.pitch_rad, heading, x.q_WB);
+    rates = AttitudeControllerStepHeading(params.attitude, tt.roll_rad, tt.pitch_rad, heading_now, x.q_WB);
     rates.z() = cmd->yaw_rate_radps;
   } else {
-    if (yaw_sp != st->yaw_setpoint_rad) {
-      st->yaw_setpoint_rad = yaw_sp;
-      st->q_yaw_setpoint = math::QuatFromYaw(yaw_sp);
-    }
     rates = AttitudeControllerStepYawQuat(params.attitude, tt.roll_rad, tt.pitch_rad, st->q_yaw_setpoint, x.q_WB);
   }
   const Eigen::Vector3d torque = RateControllerStep(params.rate, &st->rate, rates, x.w_WB_B, dt);
