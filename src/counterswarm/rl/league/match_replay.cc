@@ -5,6 +5,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/env/dogfight/dogfight_env.h"
 #include "counterswarm/io/replay.h"
+#include "counterswarm/rl/league/arena_observation.h"
 
 namespace counterswarm::rl::league {
 
@@ -18,17 +19,9 @@ nlohmann::json WriteMatchReplay(Player& a, Player& b, const env::dogfight::Dogfi
   env.Reset(rng);
   if (swap_sides) env.Reset(rng);
   const env::EnvSpec& spec = env.spec();
-  const int nf = static_cast<int>(spec.obs.size());
-  int od = 0;
-  for (const auto& f : spec.obs) od += static_cast<int>(f.size());
   const int ad = spec.action.dim;
-  std::vector<std::vector<float>> fields(nf);
-  env::ObsView view;
-  view.num_fields = nf;
-  for (int f = 0; f < nf; ++f) {
-    fields[f].assign(2 * spec.obs[f].size(), 0.f);
-    view.field[f] = fields[f];
-  }
+  ArenaObservation obs(spec);
+  const int od = obs.dim();
   const double r = env.world().airframe(0).collision_radius_m;
   io::ReplayWriter w("dogfight", env.world().tick_s(), seed,
                      {{0, 0, "quadrotor", r}, {1, 1, "quadrotor", r}});
@@ -69,14 +62,7 @@ nlohmann::json WriteMatchReplay(Player& a, Player& b, const env::dogfight::Dogfi
   Rng noise(seed, 0xA7C4'0000ull);
   std::vector<float> oa(od), ob(od), aa(ad), ab(ad), act(2 * ad);
   while (!env.done()) {
-    env.WriteObservation(view);
-    int off = 0;
-    for (int f = 0; f < nf; ++f) {
-      const int64_t s = spec.obs[f].size();
-      std::copy_n(&fields[f][0], s, &oa[off]);
-      std::copy_n(&fields[f][s], s, &ob[off]);
-      off += static_cast<int>(s);
-    }
+    obs.Write(env, oa.data(), ob.data());
     a.Act(oa, 1, noise, aa);
     b.Act(ob, 1, noise, ab);
     std::copy(aa.begin(), aa.end(), act.begin());

@@ -9,6 +9,7 @@
 #include "counterswarm/common/check.h"
 #include "counterswarm/env/dogfight/dogfight_env.h"
 #include "counterswarm/math/rotations.h"
+#include "counterswarm/rl/league/arena_observation.h"
 
 namespace counterswarm::rl::league {
 
@@ -38,24 +39,16 @@ MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& 
     return envs[0]->spec();
   }();
   for (int k = 1; k < episodes; ++k) envs.push_back(std::make_unique<DogfightEnv>(config));
-  const int nf = static_cast<int>(spec.obs.size());
-  int od = 0;
-  for (const auto& f : spec.obs) od += static_cast<int>(f.size());
   const int ad = spec.action.dim;
-  // Per env: one buffer per field (2 agents × size).
-  std::vector<std::vector<std::vector<float>>> fields(episodes);
-  std::vector<env::ObsView> views(episodes);
+  std::vector<ArenaObservation> obs;
+  obs.reserve(episodes);
   for (int k = 0; k < episodes; ++k) {
     Rng rng(seed, static_cast<uint64_t>(k));
     envs[k]->Reset(rng);
     if (k % 2 == 1) envs[k]->Reset(rng);  // the second episode: spawn cubes swapped
-    fields[k].resize(nf);
-    views[k].num_fields = nf;
-    for (int f = 0; f < nf; ++f) {
-      fields[k][f].assign(2 * spec.obs[f].size(), 0.f);
-      views[k].field[f] = fields[k][f];
-    }
+    obs.emplace_back(envs[k]->spec());
   }
+  const int od = obs[0].dim();
   Rng noise(seed, 0xA7C4'0000ull);
   MatchStats m;
   std::vector<int> live;
@@ -70,15 +63,7 @@ MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& 
     obs_a.assign(n * od, 0.f);
     obs_b.assign(n * od, 0.f);
     for (size_t i = 0; i < n; ++i) {
-      const int k = live[i];
-      envs[k]->WriteObservation(views[k]);
-      int off = 0;
-      for (int f = 0; f < nf; ++f) {
-        const int64_t s = spec.obs[f].size();
-        std::copy_n(&fields[k][f][0], s, &obs_a[i * od + off]);
-        std::copy_n(&fields[k][f][s], s, &obs_b[i * od + off]);
-        off += static_cast<int>(s);
-      }
+      obs[live[i]].Write(*envs[live[i]], &obs_a[i * od], &obs_b[i * od]);
     }
     act_a.assign(n * ad, 0.f);
     act_b.assign(n * ad, 0.f);
