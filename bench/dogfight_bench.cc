@@ -7,8 +7,13 @@
 //   substeps/s     drone physics substeps per second (20 × env_steps/s): compare with
 //                  `counterswarm bench physics` (cascade) for the env's own overhead
 //   episodes/s     episodes finished per second
+// and the learner's side: Dogfight/sac_update/h<H> is one fused SAC gradient step
+// (fused::SacLearner::Update: critic target, critic, actor, α, Polyak) at the arena's sizes
+// (16 observations, 4 actions, 2 × H hidden, batch 256; H = 64 as in the presets, 256 as in
+// SB3), one thread: counter updates/s (`counterswarm bench sac` compares it with libtorch).
 // Thread count is part of the name (t1 = one core: rates over the thread's CPU time; t2:
 // rates over wall-clock time). Issue 11's goal: >= 200 000 env steps/s per core.
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +26,7 @@
 #include "counterswarm/env/core/batch_buffers.h"
 #include "counterswarm/env/core/batched_env.h"
 #include "counterswarm/env/dogfight/dogfight_env.h"
+#include "counterswarm/fused/sac.h"
 
 namespace counterswarm::bench {
 namespace {
@@ -98,6 +104,38 @@ void BM_DogfightBatch(benchmark::State& state, int envs, int threads, bool rando
   SetCounters(state, static_cast<double>(state.iterations()) * envs, episodes);
 }
 
+// One fused SAC update on a fixed random batch (the data do not change the cost).
+void BM_DogfightSacUpdate(benchmark::State& state, int hidden) {
+  constexpr int64_t kBatch = 256;
+  fused::SacConfig c;
+  c.obs_dim = 2 * env::dogfight::kDroneObsDim;
+  c.act_dim = env::dogfight::kDogfightActionDim;
+  c.hidden = hidden;
+  c.hidden_layers = 2;
+  fused::SacLearner sac(c);
+  sac.InitParams(2);
+  Rng rng(3);
+  auto normal = [&](int64_t n) {
+    std::vector<float> v(static_cast<size_t>(n));
+    for (auto& x : v) x = static_cast<float>(rng.Normal());
+    return v;
+  };
+  const std::vector<float> obs = normal(kBatch * c.obs_dim), next = normal(kBatch * c.obs_dim);
+  const std::vector<float> reward = normal(kBatch), en = normal(kBatch * c.act_dim),
+                           ec = normal(kBatch * c.act_dim);
+  std::vector<float> action = normal(kBatch * c.act_dim), done(kBatch, 0.f);
+  for (auto& a : action) a = std::tanh(a);
+  for (int64_t i = 0; i < kBatch; i += 20) done[i] = 1.f;
+  fused::SacBatch b{kBatch, obs.data(), action.data(), reward.data(), next.data(), done.data()};
+  sac.Update(b, en.data(), ec.data());  // warm-up: sizes the scratch
+  for (auto _ : state) {
+    auto r = sac.Update(b, en.data(), ec.data());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["updates/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
 void Register() {
   benchmark::RegisterBenchmark("Dogfight/single/zero", BM_DogfightSingle, false)
       ->Unit(benchmark::kMicrosecond);
@@ -117,11 +155,17 @@ void Register() {
                   ->Unit(benchmark::kMicrosecond);
     if (c.threads > 1) b->UseRealTime();
   }
+  for (int hidden : {64, 256}) {
+    const std::string name = "Dogfight/sac_update/h" + std::to_string(hidden);
+    benchmark::RegisterBenchmark(name.c_str(), BM_DogfightSacUpdate, hidden)
+        ->Unit(benchmark::kMicrosecond);
+  }
 }
 
 RegisterSuite suite("dogfight",
                     "1-vs-1 dogfight arena env steps/s (no policy: zero or random actions), one "
-                    "arena and BatchedEnv over 1-256 arenas, 1 and 2 threads",
+                    "arena and BatchedEnv over 1-256 arenas, 1 and 2 threads; fused SAC "
+                    "updates/s at the arena's sizes (hidden 64 and 256)",
                     Register);
 
 }  // namespace

@@ -18,6 +18,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "counterswarm/common/check.h"
+
 namespace counterswarm::app {
 
 struct CommandEntry {
@@ -36,6 +38,21 @@ struct RegisterCommand {
         {std::move(parent), std::move(name), std::move(description), std::move(setup)});
   }
 };
+
+/// The setup of a verb this build leaves out because it was configured without libtorch
+/// (COUNTERSWARM_WITH_TORCH=OFF builds no nn/ or rl/): the verb still parses, and running it
+/// throws an Error that names the build option and `verbs` ("perimeter train/eval").
+inline std::function<void(CLI::App&)> NeedsTorch(std::string verbs) {
+  return [verbs = std::move(verbs)](CLI::App& cmd) {
+    cmd.allow_extras();
+    cmd.callback([verbs] {
+      throw Error(fmt::format("this counterswarm was built without libtorch "
+                              "(COUNTERSWARM_WITH_TORCH=OFF), which builds nn/ and rl/; {} "
+                              "need it",
+                              verbs));
+    });
+  };
+}
 
 /// The process's argv joined (for meta.json), set by main.
 const std::string& CommandLine();

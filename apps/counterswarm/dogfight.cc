@@ -108,8 +108,8 @@ void RunEvalCommand(const EvalCli& o) {
   std::printf("dogfight eval: %zu players, %d episodes per ordered pair, arena of generation %d\n",
               players.size(), t.episodes_per_pair, t.generation);
   const auto r = rl::league::RunTournament(players, past, c.env, t);
-  std::printf("\n%-10s %8s %17s %8s %14s %6s %13s\n", "player", "elo", "elo 95%", "score",
-              "vs past (thesis)", "kills", "from behind");
+  std::printf("\n%-10s %8s %17s %8s %14s %6s %13s %10s\n", "player", "elo", "elo 95%", "score",
+              "vs past (thesis)", "kills", "from behind", "evasive m");
   const std::string players_csv = r.PlayersCsv();
   for (size_t i = 0; i < players.size(); ++i) {
     double w = 0, d = 0, n = 0;
@@ -119,13 +119,15 @@ void RunEvalCommand(const EvalCli& o) {
       d += r.draws[i][j] + r.draws[j][i];
       n += 2.0 * t.episodes_per_pair;
     }
-    std::printf("%-10s %8.0f %8.0f..%-8.0f %8.3f %14s %6lld %13s\n", r.players[i].c_str(), r.elo[i],
+    std::printf("%-10s %8.0f %8.0f..%-8.0f %8.3f %14s %6lld %13s %10s\n", r.players[i].c_str(), r.elo[i],
                 r.elo_low[i], r.elo_high[i], (w + 0.5 * d) / n,
                 std::isnan(r.vs_past_win_rate[i]) ? "-"
                                                   : fmt::format("{:.3f}", r.vs_past_win_rate[i]).c_str(),
                 static_cast<long long>(r.kills[i]),
                 std::isnan(r.kills_from_behind[i]) ? "-"
-                                                   : fmt::format("{:.2f}", r.kills_from_behind[i]).c_str());
+                                                   : fmt::format("{:.2f}", r.kills_from_behind[i]).c_str(),
+                std::isnan(r.evasive_range_m[i]) ? "-"
+                                                 : fmt::format("{:.1f}", r.evasive_range_m[i]).c_str());
   }
   fs::create_directories(run / "eval");
   io::AtomicWriteFile(run / "eval" / "tournament.json", r.ToJson().dump(2) + "\n");
@@ -250,17 +252,12 @@ RegisterCommand play_command("dogfight", "play", "Pit two dogfight policies and 
 
 namespace counterswarm::app {
 namespace {
-void SetupMissing(CLI::App& cmd) {
-  cmd.allow_extras();
-  cmd.callback([] {
-    throw Error("this counterswarm was built without libtorch (COUNTERSWARM_WITH_TORCH=OFF), "
-                "which builds rl/; dogfight train/eval/play need it");
-  });
-}
 RegisterCommand train_command("dogfight", "train", "Train the dogfight league (needs rl/)",
-                              SetupMissing);
-RegisterCommand eval_command("dogfight", "eval", "Dogfight tournament (needs rl/)", SetupMissing);
-RegisterCommand play_command("dogfight", "play", "Dogfight match (needs rl/)", SetupMissing);
+                              NeedsTorch("dogfight train/eval/play"));
+RegisterCommand eval_command("dogfight", "eval", "Dogfight tournament (needs rl/)",
+                             NeedsTorch("dogfight train/eval/play"));
+RegisterCommand play_command("dogfight", "play", "Dogfight match (needs rl/)",
+                             NeedsTorch("dogfight train/eval/play"));
 }  // namespace
 }  // namespace counterswarm::app
 

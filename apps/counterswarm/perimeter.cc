@@ -239,17 +239,10 @@ RegisterCommand eval_command("perimeter", "eval",
 
 namespace counterswarm::app {
 namespace {
-void SetupMissing(CLI::App& cmd) {
-  cmd.allow_extras();
-  cmd.callback([] {
-    throw Error("this counterswarm was built without libtorch (COUNTERSWARM_WITH_TORCH=OFF); "
-                "perimeter train/eval need it");
-  });
-}
 RegisterCommand train_command("perimeter", "train", "Train defenders (needs libtorch)",
-                              SetupMissing);
+                              NeedsTorch("perimeter train/eval"));
 RegisterCommand eval_command("perimeter", "eval", "Evaluate defenders (needs libtorch)",
-                             SetupMissing);
+                             NeedsTorch("perimeter train/eval"));
 }  // namespace
 }  // namespace counterswarm::app
 

@@ -156,15 +156,10 @@ RegisterCommand eval_command("", "eval", "Evaluate a `counterswarm train` run on
 
 namespace counterswarm::app {
 namespace {
-void SetupMissing(CLI::App& cmd) {
-  cmd.allow_extras();
-  cmd.callback([] {
-    throw Error("this counterswarm was built without libtorch (COUNTERSWARM_WITH_TORCH=OFF); "
-                "train/eval need it");
-  });
-}
-RegisterCommand train_command("", "train", "Train PPO on any env (needs libtorch)", SetupMissing);
-RegisterCommand eval_command("", "eval", "Evaluate a train run (needs libtorch)", SetupMissing);
+RegisterCommand train_command("", "train", "Train PPO on any env (needs libtorch)",
+                              NeedsTorch("train/eval"));
+RegisterCommand eval_command("", "eval", "Evaluate a train run (needs libtorch)",
+                             NeedsTorch("train/eval"));
 }  // namespace
 }  // namespace counterswarm::app
 

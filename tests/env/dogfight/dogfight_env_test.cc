@@ -8,12 +8,10 @@
 #include "counterswarm/env/dogfight/dogfight_env.h"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <vector>
 
@@ -23,22 +21,9 @@
 #include "counterswarm/env/core/batched_env.h"
 #include "counterswarm/math/rotations.h"
 #include "counterswarm/physics/airframe.h"
+#include "support/allocation_counter.h"
 #include "support/error_of.h"
 
-// Counting allocator for the allocation-free test (plain new/delete only). GCC 12 sees the
-// inlined free() of the replacement delete against `new` expressions and warns; the pair is
-// consistent (malloc / free).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace counterswarm::env::dogfight {
 namespace {
@@ -477,6 +462,39 @@ TEST(DogfightEnv, ActionsMoveTheSetPointsWithinTheirLimits) {
   EXPECT_NEAR(env.velocity_setpoint(kTrainer).x(), env.velocity_setpoint(kTrainer).y(), 0.3);
 }
 
+TEST(DogfightEnv, ActionRepeatEqualsTheSameActionOnEveryTick) {
+  // Shaped, so the summed reward is checked as well as the terminal one.
+  DogfightConfig one;
+  DogfightConfig five = one;
+  five.action.repeat = 5;
+  EXPECT_EQ(five.max_steps(), 300);
+  DogfightEnv a(one), b(five);
+  EXPECT_EQ(b.spec().max_ticks, 300);
+  EXPECT_NEAR(b.spec().dt_s, 0.1, 1e-12);
+  const auto t0 = Drone({0, 0, 40}, 0.3), t1 = Drone({20, 5, 42}, 2.0);
+  a.ResetTo(t0, t1);
+  b.ResetTo(t0, t1);
+  const std::vector<float> act = {0.5f, -0.25f, 0.1f, 1, -1, 0.3f, 0, -0.5f};
+  for (int step = 0; step < 8; ++step) {
+    double summed = 0;
+    for (int k = 0; k < 5; ++k) {
+      a.Step(act);
+      summed += a.rewards()[kTrainee];
+    }
+    b.Step(act);
+    EXPECT_EQ(a.world().StateHash(), b.world().StateHash()) << "step " << step;
+    EXPECT_EQ(a.tick(), b.tick());
+    EXPECT_NEAR(b.rewards()[kTrainee], summed, 1e-4 * std::abs(summed));
+  }
+  // A lock ends the episode on its tick, inside a held step: 3 ticks of lock, not 5.
+  DogfightEnv c(five);
+  c.ResetTo(Drone({0, 0, 40}, 0.0), Drone({10, 0, 40}, 0.0));
+  const StepOutcome o = c.Step(Zero());
+  EXPECT_TRUE(o.terminated);
+  EXPECT_EQ(c.tick(), 3);
+  EXPECT_EQ(c.Episode().extra[kCaseStat], static_cast<double>(Termination::kTraineeInterdicts));
+}
+
 TEST(DogfightEnv, TheDroneFollowsItsVelocitySetPointHeadless) {
   DogfightEnv env(Unshaped());
   env.ResetTo(Drone({0, 0, 40}, 0.0), Drone({0, 40, 40}, 0.0));
@@ -629,12 +647,12 @@ TEST(DogfightEnv, StepAndWriteObservationAllocateNothing) {
   env.Reset(rng);
   const std::vector<float> a = {0.3f, -0.2f, 0.1f, 0.5f, -0.4f, 0.2f, 0.f, -0.3f};
   env.Step(a);
-  const int64_t before = g_allocations.load();
+  const int64_t before = counterswarm::testing::AllocationCount();
   for (int t = 0; t < 200 && !env.done(); ++t) {
     env.Step(a);
     env.WriteObservation(o.view);
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counterswarm::testing::AllocationCount(), before);
 }
 
 TEST(DogfightEnv, ResetToRefusesABadState) {

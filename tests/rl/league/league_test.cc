@@ -167,5 +167,44 @@ TEST(Tournament, CountsEveryEpisodeRanksTheScriptedPilotAboveRandomAndIsSeeded) 
             std::string::npos);
 }
 
+// Test players: one that holds its set-points (hovers at its spawn) and one that
+// accelerates straight away from its opponent (world-frame observations: own position at
+// [0:3], the opponent's at [8:11], both on one scale).
+class FixedPlayer : public Player {
+ public:
+  explicit FixedPlayer(bool flee) : flee_(flee), name_(flee ? "flee" : "hover") {}
+  const std::string& name() const override { return name_; }
+  void Act(std::span<const float> obs, int64_t n, Rng&, std::span<float> actions) override {
+    const int64_t od = static_cast<int64_t>(obs.size()) / n;
+    for (int64_t i = 0; i < n; ++i) {
+      const float* o = &obs[i * od];
+      Eigen::Vector3f away(o[0] - o[8], o[1] - o[9], o[2] - o[10]);
+      if (away.norm() > 0) away.normalize();
+      for (int k = 0; k < 3; ++k) actions[i * 4 + k] = flee_ ? away[k] : 0.f;
+      actions[i * 4 + 3] = 0.f;
+    }
+  }
+
+ private:
+  bool flee_;
+  std::string name_;
+};
+
+TEST(Tournament, EvasiveRangeCountsOnlyDronesThatMoveAwayWhileAimedAt) {
+  env::dogfight::DogfightConfig env;
+  auto scripted = MakeScriptedPlayer(env);
+  FixedPlayer hover(false), flee(true);
+  // The pilot turns its cone onto the hovering drone, which never moves away.
+  const MatchStats still = PlayMatch(hover, *scripted, env, 4, 5);
+  EXPECT_EQ(still.trainee_evasions, 0);
+  // A drone that flees from the pilot's approach starts evading inside its aim, at a
+  // separation near the spawn gap (25 m, cubes of 20 m).
+  const MatchStats fled = PlayMatch(flee, *scripted, env, 4, 5);
+  ASSERT_GE(fled.trainee_evasions, 1);
+  const double range = fled.trainee_evasion_range / fled.trainee_evasions;
+  EXPECT_GT(range, 5.0);
+  EXPECT_LT(range, 60.0);
+}
+
 }  // namespace
 }  // namespace counterswarm::rl::league

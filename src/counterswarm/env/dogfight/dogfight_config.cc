@@ -56,6 +56,8 @@ void DogfightActionConfig::Validate() const {
               "action.max_delta_yaw_rad must be in (0, π] rad (per tick), got {}",
               max_delta_yaw_rad);
   CheckPositive(max_speed_mps, "action.max_speed_mps", "m/s");
+  ThrowUnless(repeat >= 1 && repeat <= 1000,
+              "action.repeat must be in [1, 1000] ticks per decision, got {}", repeat);
 }
 
 void DogfightRewardConfig::Validate() const {

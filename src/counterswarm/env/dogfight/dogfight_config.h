@@ -74,12 +74,19 @@ struct DogfightActionConfig {
   // (0.2 · √3 per tick) and lies within the generic quad's reach at the cascade's 32.7°
   // tilt limit (≈ 6 m/s² horizontal acceleration, terminal speed well above 10 m/s).
   double max_speed_mps = 10.0;
+  // Action repeat (frame skip, as SAC on the DeepMind Control Suite uses): each env Step
+  // holds the action for this many 50 Hz ticks, applying its per-tick deltas on every one
+  // and checking locks, crashes and the end on every tick. 1 = the thesis (one decision per
+  // tick). More makes each decision's effect larger and the credit horizon shorter
+  // (docs/dogfight.md has the measured effect on learning).
+  int repeat = 1;
 
   template <class V>
   void Visit(V& v) {
     v("max_delta_speed_mps", max_delta_speed_mps);
     v("max_delta_yaw_rad", max_delta_yaw_rad);
     v("max_speed_mps", max_speed_mps);
+    v("repeat", repeat);
   }
   void Validate() const;
 };
@@ -227,6 +234,8 @@ struct DogfightConfig {
   double tick_s() const { return physics.tick_s(); }
   /// The time-out in ticks: round(episode_s / tick_s()).
   int max_ticks() const;
+  /// The time-out in env steps (decisions): ceil(max_ticks() / action.repeat).
+  int max_steps() const { return (max_ticks() + action.repeat - 1) / action.repeat; }
   /// The table row of `generation` (>= 1; past the table: its last row).
   const DogfightGeneration& Row(int generation) const;
 };

@@ -136,8 +136,9 @@ EnvSpec MakeEnvSpec(const DogfightConfig& config) {
                              "non-finite component is replaced by 0 and the action counted",
                              config.action.max_delta_speed_mps, config.action.max_speed_mps,
                              config.action.max_delta_yaw_rad)};
-  spec.dt_s = config.tick_s();
-  spec.max_ticks = config.max_ticks();
+  // One env step = one decision held for action.repeat ticks.
+  spec.dt_s = config.tick_s() * config.action.repeat;
+  spec.max_ticks = config.max_steps();
   const auto& r = config.reward;
   const auto& sh = config.shaping;
   spec.rewards = fmt::format(
@@ -267,21 +268,42 @@ StepOutcome DogfightEnv::Step(std::span<const float> actions) {
   ThrowUnless(actions.size() == kNumAgents * kDogfightActionDim,
               "dogfight env: {} action numbers, expected {} (2 agents x {})", actions.size(),
               kNumAgents * kDogfightActionDim, kDogfightActionDim);
-  const auto& ac = config_.action;
-  // 1. Sanitise and apply each agent's action to its set-points.
+  // 1. Sanitise the agents' actions once; they are held for action.repeat ticks.
   for (int i = 0; i < kNumAgents; ++i) {
     bool bad = false;
-    double a[kDogfightActionDim];
     for (int k = 0; k < kDogfightActionDim; ++k) {
       const float x = actions[i * kDogfightActionDim + k];
       if (!std::isfinite(x)) {
         bad = true;
-        a[k] = 0.0;
+        held_[i][k] = 0.0;
       } else {
-        a[k] = std::clamp(static_cast<double>(x), -1.0, 1.0);
+        held_[i][k] = std::clamp(static_cast<double>(x), -1.0, 1.0);
       }
     }
     if (bad) ++sanitized_actions_;
+  }
+  for (int i = 0; i < kNumAgents; ++i) rewards_[i] = 0.f;
+  Termination term = Termination::kNone;
+  for (int r = 0; r < config_.action.repeat && term == Termination::kNone; ++r) term = Tick();
+  termination_ = term;
+  for (int i = 0; i < kNumAgents; ++i) returns_[i] += rewards_[i];
+
+  const int victor = Victor(term);
+  StepOutcome o;
+  const bool time_out = term == Termination::kTimeOut;
+  o.truncated = time_out && !config_.time_out_terminates;
+  o.terminated = term != Termination::kNone && !o.truncated;
+  o.win = victor == kTrainee;
+  o.loss = victor == kTrainer;
+  done_ = term != Termination::kNone;
+  return o;
+}
+
+Termination DogfightEnv::Tick() {
+  const auto& ac = config_.action;
+  // 1. Apply each agent's held action to its set-points.
+  for (int i = 0; i < kNumAgents; ++i) {
+    const std::array<double, kDogfightActionDim>& a = held_[i];
     Eigen::Vector3d& v = v_sp_[i];
     for (int k = 0; k < 3; ++k) v[k] += a[k] * ac.max_delta_speed_mps;
     const double n2 = v.squaredNorm();
@@ -356,7 +378,6 @@ StepOutcome DogfightEnv::Step(std::span<const float> actions) {
   } else if (tick_ >= max_ticks_) {
     term = Termination::kTimeOut;
   }
-  termination_ = term;
 
   // 6. Rewards (mirrored).
   const auto& rw = config_.reward;
@@ -369,18 +390,9 @@ StepOutcome DogfightEnv::Step(std::span<const float> actions) {
     double r = -rw.time_penalty + shaped;
     if (victor >= 0) r += victor == i ? rw.win : rw.loss;
     if (!std::isfinite(r)) r = rw.loss;
-    rewards_[i] = static_cast<float>(r);
-    returns_[i] += rewards_[i];
+    rewards_[i] += static_cast<float>(r);
   }
-
-  StepOutcome o;
-  const bool time_out = term == Termination::kTimeOut;
-  o.truncated = time_out && !config_.time_out_terminates;
-  o.terminated = term != Termination::kNone && !o.truncated;
-  o.win = victor == kTrainee;
-  o.loss = victor == kTrainer;
-  done_ = term != Termination::kNone;
-  return o;
+  return term;
 }
 
 void DogfightEnv::WriteObservation(const ObsView& out) const {

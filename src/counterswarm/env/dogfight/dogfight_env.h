@@ -25,7 +25,10 @@
 //   component is replaced by 0 and the agent's action counted in sanitized_actions()):
 //   v_sp += a[0..2] · action.max_delta_speed_mps (world ENU, m/s), then |v_sp| is capped at
 //   action.max_speed_mps (scaled along its direction); yaw_sp = wrap(yaw_sp + a[3] ·
-//   action.max_delta_yaw_rad) in (-π, π]. a = 0 keeps both set-points.
+//   action.max_delta_yaw_rad) in (-π, π]. a = 0 keeps both set-points. One env step holds
+//   the action for action.repeat ticks (default 1), applying these deltas on every tick;
+//   the tick below runs each time and the step ends early on the tick the episode ends.
+//   The step's reward is the sum over its ticks; spec dt_s and max_ticks count steps.
 // Tick: both set-points to the cascades, World::Step(1), then:
 //   crash    per drone: a NaN/Inf state, a physics crash / out-of-bounds event, the landed
 //            flag, the CG below ground_height_m or outside the arena, or (drone_collisions)
@@ -178,6 +181,9 @@ class DogfightEnv final : public Env {
  private:
   void StartEpisode();
   void UpdateAlpha();
+  // One 50 Hz tick with the held actions: set-points, physics, crashes, locks, the
+  // termination case and this tick's rewards (added to rewards_). Returns the case.
+  Termination Tick();
 
   DogfightConfig config_;
   ConeAxis cone_axis_;
@@ -200,7 +206,8 @@ class DogfightEnv final : public Env {
   std::array<int, kNumAgents> health_{};
   std::array<uint8_t, kNumAgents> locking_{};
   std::array<uint8_t, kNumAgents> crashed_{};
-  std::array<float, kNumAgents> rewards_{};
+  std::array<std::array<double, kDogfightActionDim>, kNumAgents> held_{};  // clipped actions
+  std::array<float, kNumAgents> rewards_{};  // this env step's (summed over its ticks)
   std::array<double, kNumAgents> returns_{};
   int tick_ = 0;
   int trainee_lock_ticks_ = 0;

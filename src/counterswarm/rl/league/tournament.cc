@@ -28,6 +28,33 @@ bool FromBehind(const DogfightEnv& env, int attacker, int victim) {
   return heading.dot(to) < 0;
 }
 
+// Own speed away from the opponent above which a drone counts as evading (m/s): hovering
+// jitter and slow drift stay below it.
+constexpr double kEvadeMps = 1.0;
+
+// Agent `self`'s evasion state against its opponent after a step: whether it is inside the
+// opponent's aim (horizontal bearing within the cone's half-angle) and its own velocity
+// along the line of sight away from the opponent (m/s, > 0 = moving away).
+struct EvasionSample {
+  bool aimed_at = false;
+  double opening_mps = 0;
+  double separation_m = 0;
+};
+EvasionSample Evasion(const DogfightEnv& env, int self, double half_angle_cos) {
+  const auto& s = env.world().state(self);
+  const auto& o = env.world().state(1 - self);
+  const Eigen::Vector3d d = s.p_WB - o.p_WB;
+  EvasionSample e;
+  e.separation_m = d.norm();
+  if (!(e.separation_m > 1e-9)) return e;
+  e.opening_mps = s.v_WB.dot(d) / e.separation_m;
+  const double yaw = math::YawOf(o.q_WB);
+  const Eigen::Vector2d h(std::cos(yaw), std::sin(yaw));
+  const double dh = d.head<2>().norm();
+  e.aimed_at = dh > 1e-9 && h.dot(d.head<2>()) >= half_angle_cos * dh;
+  return e;
+}
+
 }  // namespace
 
 MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& config,
@@ -51,6 +78,15 @@ MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& 
   const int od = obs[0].dim();
   Rng noise(seed, 0xA7C4'0000ull);
   MatchStats m;
+  const env::dogfight::DogfightGeneration& row = config.Row(config.generation);
+  const double half_angle_cos = std::cos(std::atan2(row.cone_radius_m, row.cone_length_m));
+  // Per episode and seat: whether the drone was evading after the last step (aimed at and
+  // moving away faster than kEvadeMps); an onset is a step that starts such a spell.
+  auto evading = [&](const EvasionSample& ev) { return ev.aimed_at && ev.opening_mps > kEvadeMps; };
+  std::vector<std::array<bool, 2>> was_evading(episodes);
+  for (int k = 0; k < episodes; ++k) {
+    for (int s = 0; s < 2; ++s) was_evading[k][s] = evading(Evasion(*envs[k], s, half_angle_cos));
+  }
   std::vector<int> live;
   std::vector<float> obs_a, obs_b, act_a, act_b, act(2 * ad);
   for (;;) {
@@ -74,6 +110,15 @@ MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& 
       std::copy_n(&act_a[i * ad], ad, act.begin());
       std::copy_n(&act_b[i * ad], ad, act.begin() + ad);
       e.Step(act);
+      for (int s = 0; s < 2; ++s) {
+        const EvasionSample ev = Evasion(e, s, half_angle_cos);
+        const bool now = evading(ev);
+        if (now && !was_evading[live[i]][s]) {
+          (s == 0 ? m.trainee_evasions : m.trainer_evasions) += 1;
+          (s == 0 ? m.trainee_evasion_range : m.trainer_evasion_range) += ev.separation_m;
+        }
+        was_evading[live[i]][s] = now;
+      }
       if (!e.done()) continue;
       const Termination t = e.termination();
       const int c = static_cast<int>(t);
@@ -122,6 +167,8 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
   std::vector<std::vector<int64_t>> trainer_rule_wins = square(int64_t{0});
   std::vector<int64_t> kills(np, 0), behind(np, 0), ticks(np, 0), games(np, 0);
   std::vector<double> kill_sep(np, 0);
+  std::vector<int64_t> evasions(np, 0);
+  std::vector<double> evasion_range(np, 0);
   for (int i = 0; i < np; ++i) {
     for (int j = 0; j < np; ++j) {
       if (i == j) continue;
@@ -139,6 +186,10 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
       kills[j] += m.trainer_kills;
       behind[j] += m.trainer_kills_behind;
       kill_sep[j] += m.trainer_kill_separation;
+      evasions[i] += m.trainee_evasions;
+      evasion_range[i] += m.trainee_evasion_range;
+      evasions[j] += m.trainer_evasions;
+      evasion_range[j] += m.trainer_evasion_range;
       ticks[i] += m.ticks;
       ticks[j] += m.ticks;
       games[i] += o.episodes_per_pair;
@@ -154,6 +205,8 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
     r.kills_from_behind.push_back(kills[i] > 0 ? static_cast<double>(behind[i]) / kills[i] : NAN);
     r.kill_separation_m.push_back(kills[i] > 0 ? kill_sep[i] / kills[i] : NAN);
     r.episode_length.push_back(games[i] > 0 ? static_cast<double>(ticks[i]) / games[i] : NAN);
+    r.evasions.push_back(evasions[i]);
+    r.evasive_range_m.push_back(evasions[i] > 0 ? evasion_range[i] / evasions[i] : NAN);
   }
 
   // Bradley–Terry on the 400-point scale: maximise Σ s_ij log σ(d) + (n − s_ij) log σ(−d),
@@ -242,7 +295,9 @@ nlohmann::json TournamentResult::ToJson() const {
                   {"kills", kills[i]},
                   {"kills_from_behind", num(kills_from_behind[i])},
                   {"kill_separation_m", num(kill_separation_m[i])},
-                  {"episode_length_ticks", num(episode_length[i])}});
+                  {"episode_length_ticks", num(episode_length[i])},
+                  {"evasions", evasions[i]},
+                  {"evasive_range_m", num(evasive_range_m[i])}});
   }
   return {{"players", ps}, {"wins", wins}, {"losses", losses}, {"draws", draws}};
 }
@@ -267,7 +322,7 @@ std::string TournamentResult::PairsCsv() const {
 std::string TournamentResult::PlayersCsv() const {
   std::string s =
       "player,elo,elo_low,elo_high,score,vs_past_win_rate,kills,kills_from_behind,"
-      "kill_separation_m,episode_length_ticks\n";
+      "kill_separation_m,episode_length_ticks,evasions,evasive_range_m\n";
   for (size_t i = 0; i < players.size(); ++i) {
     double w = 0, d = 0, n = 0;
     for (size_t j = 0; j < players.size(); ++j) {
@@ -276,10 +331,10 @@ std::string TournamentResult::PlayersCsv() const {
       d += draws[i][j] + draws[j][i];
       n += wins[i][j] + losses[i][j] + draws[i][j] + wins[j][i] + losses[j][i] + draws[j][i];
     }
-    s += fmt::format("{},{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{},{:.4f},{:.2f},{:.1f}\n", players[i],
-                     elo[i], elo_low[i], elo_high[i], n > 0 ? (w + 0.5 * d) / n : NAN,
+    s += fmt::format("{},{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{},{:.4f},{:.2f},{:.1f},{},{:.2f}\n",
+                     players[i], elo[i], elo_low[i], elo_high[i], n > 0 ? (w + 0.5 * d) / n : NAN,
                      vs_past_win_rate[i], kills[i], kills_from_behind[i], kill_separation_m[i],
-                     episode_length[i]);
+                     episode_length[i], evasions[i], evasive_range_m[i]);
   }
   return s;
 }

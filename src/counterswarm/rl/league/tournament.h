@@ -17,7 +17,12 @@
 //
 // Behaviour metrics per player (over its games in either seat): share of its interdictions
 // made from behind (the victim's heading points away from the attacker: cos < 0), mean
-// separation at interdictions, mean episode length.
+// separation at interdictions, mean episode length, and the evasive range: the mean
+// separation at the onsets of evasion. The player evades while it is inside the opponent's
+// aim (its horizontal bearing from the opponent within the cone's half-angle, at any range)
+// and moves away from the opponent (its own velocity along the line of sight above 1 m/s);
+// an onset is an env step that starts such a spell. The thesis saw evasion start at
+// ≈ 15 m, the cone's reach.
 #pragma once
 
 #include <cstdint>
@@ -50,11 +55,13 @@ struct TournamentResult {
   std::vector<double> vs_past_win_rate;
   std::vector<std::vector<int>> past;
   std::vector<double> kills_from_behind, kill_separation_m, episode_length;
-  std::vector<int64_t> kills;
+  std::vector<double> evasive_range_m;  // NaN when the player never evaded
+  std::vector<int64_t> kills, evasions;
   nlohmann::json ToJson() const;
   /// One row per ordered pair: a,b,episodes,wins,losses,draws,case_1..case_7.
   std::string PairsCsv() const;
-  /// One row per player: name,elo,elo_low,elo_high,win_rate,vs_past_win_rate,kills,...
+  /// One row per player: name,elo,elo_low,elo_high,score,vs_past_win_rate,kills,...,
+  /// evasions,evasive_range_m.
   std::string PlayersCsv() const;
 };
 
@@ -73,6 +80,8 @@ struct MatchStats {
   int64_t trainee_kills = 0, trainee_kills_behind = 0, trainer_kills = 0, trainer_kills_behind = 0;
   double trainee_kill_separation = 0, trainer_kill_separation = 0;  // sums, m
   int64_t ticks = 0;                                                // summed episode lengths
+  int64_t trainee_evasions = 0, trainer_evasions = 0;               // onsets of evasion
+  double trainee_evasion_range = 0, trainer_evasion_range = 0;      // sums of separation, m
 };
 MatchStats PlayMatch(Player& a, Player& b, const env::dogfight::DogfightConfig& env,
                      int episodes, uint64_t seed);
