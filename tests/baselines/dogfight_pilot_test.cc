@@ -11,12 +11,10 @@
 #include "counterswarm/baselines/dogfight_pilot.h"
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -29,22 +27,10 @@
 #include "counterswarm/physics/airframe.h"
 #include "counterswarm/physics/dynamics.h"
 #include "counterswarm/math/rotations.h"
+#include "support/allocation_counter.h"
 #include "support/error_of.h"
 #include "support/random_floats.h"
 
-// Counting allocator for the allocation-free test (plain new/delete only; as in
-// tests/env/dogfight/dogfight_env_test.cc).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace counterswarm::baselines {
 namespace {
@@ -450,10 +436,10 @@ TEST(DogfightPilot, ActBatchMatchesActAndIsAllocationFree) {
   constexpr int64_t n = 64;
   std::vector<float> obs = counterswarm::testing::RandomFloats(n * kObs, 3, 0.6f);
   std::vector<float> batch(n * kAct, NAN), single(kAct);
-  const int64_t before = g_allocations.load();
+  const int64_t before = counterswarm::testing::AllocationCount();
   pilot.ActBatch(obs, n, batch);
   for (int rep = 0; rep < 100; ++rep) pilot.Act(std::span<const float>(obs).first(kObs), single);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(counterswarm::testing::AllocationCount(), before);
   for (int64_t i = 0; i < n; ++i) {
     pilot.Act(std::span<const float>(obs).subspan(i * kObs, kObs), single);
     for (int j = 0; j < kAct; ++j) EXPECT_EQ(batch[i * kAct + j], single[j]) << i << "," << j;
@@ -472,9 +458,9 @@ TEST(DogfightPilot, ActBatchMatchesActAndIsAllocationFree) {
       opp[i * kDroneObsDim + j] = obs[i * kObs + kDroneObsDim + j];
     }
   }
-  const int64_t before_fields = g_allocations.load();
+  const int64_t before_fields = counterswarm::testing::AllocationCount();
   pilot.ActFields(self, opp, n, fields);
-  EXPECT_EQ(g_allocations.load(), before_fields);
+  EXPECT_EQ(counterswarm::testing::AllocationCount(), before_fields);
   EXPECT_EQ(fields, batch);
   EXPECT_NE(ErrorOf([&] { pilot.ActFields(self, std::span<const float>(opp).first(8), 2, fields); })
                 .find("batch of 2"),

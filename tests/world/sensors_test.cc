@@ -2,10 +2,8 @@
 // their parameters, the GPS pipeline (rate, latency, startup, eph convergence), barometer
 // drift, the magnetometer's body-frame field, ideal sensors bit for bit, seeding,
 // independence, threads, snapshot/restore and teleports.
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <numbers>
 #include <vector>
 
@@ -23,20 +21,9 @@
 #include "counterswarm/world/sensors/magnetometer.h"
 #include "counterswarm/world/sensors/sensor_suite.h"
 #include "counterswarm/world/world.h"
+#include "support/allocation_counter.h"
 #include "support/error_of.h"
 
-// Counting allocator for the allocation-free test (as tests/env/flight/flight_env_test.cc).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace counterswarm::world::sensors {
 namespace {
@@ -616,7 +603,7 @@ TEST(WorldSensors, StepReadsResetsAndTeleportsAllocateNothing) {
   s.barometer.update_latency = 0.1;
   World w = FlyingWorld(3, s);
   w.Step(5);
-  const int64_t before = g_allocations.load();
+  const int64_t before = counterswarm::testing::AllocationCount();
   double sum = 0;
   for (int k = 0; k < 200; ++k) {
     w.Step(1);
@@ -626,11 +613,11 @@ TEST(WorldSensors, StepReadsResetsAndTeleportsAllocateNothing) {
     if (k % 70 == 0) w.PlaceDrone(1, Eigen::Vector3d(3, 1, 5), 0.5, true);
     (void)w.StateHash();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counterswarm::testing::AllocationCount() - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
-  const int64_t b2 = g_allocations.load();
+  const int64_t b2 = counterswarm::testing::AllocationCount();
   { World tmp = FlyingWorld(1, s); }
-  EXPECT_GT(g_allocations.load() - b2, 5) << "the counter counts";
+  EXPECT_GT(counterswarm::testing::AllocationCount() - b2, 5) << "the counter counts";
 }
 
 }  // namespace

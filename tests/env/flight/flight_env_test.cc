@@ -6,11 +6,9 @@
 // tests/env/core/conformance_test.cc.
 #include "counterswarm/env/flight/flight_env.h"
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -20,21 +18,8 @@
 #include "counterswarm/common/config.h"
 #include "counterswarm/math/rotations.h"
 #include "counterswarm/physics/airframe.h"
+#include "support/allocation_counter.h"
 
-// Counting allocator for the allocation-free test (plain new/delete only; the aligned forms
-// keep their default implementation). GCC 12 sees the inlined free() of the replacement
-// delete against `new` expressions and warns; the pair is consistent (malloc / free).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<int64_t> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace counterswarm::env::flight {
 namespace {
@@ -568,7 +553,7 @@ TEST(FlightEnv, StepResetAndWriteObservationAllocateNothing) {
     env.Reset(rng);
     const std::vector<float> a = Act(0.2f, -0.1f, 0.05f, 0.3f);
     const std::vector<float> nan = Act(NAN, 0, 0, 0);
-    const int64_t before = g_allocations.load();
+    const int64_t before = counterswarm::testing::AllocationCount();
     for (int t = 0; t < 600; ++t) {
       if (env.done()) env.Reset(rng);
       env.Step(t % 7 == 0 ? nan : a);
@@ -576,12 +561,12 @@ TEST(FlightEnv, StepResetAndWriteObservationAllocateNothing) {
       (void)env.Episode();
       (void)env.StateHash();
     }
-    EXPECT_EQ(g_allocations.load() - before, 0) << level;
+    EXPECT_EQ(counterswarm::testing::AllocationCount() - before, 0) << level;
   }
   // The counter does count: building an env allocates.
-  const int64_t before = g_allocations.load();
+  const int64_t before = counterswarm::testing::AllocationCount();
   { FlightEnv tmp{FlightConfig{}}; }
-  EXPECT_GT(g_allocations.load() - before, 10);
+  EXPECT_GT(counterswarm::testing::AllocationCount() - before, 10);
 }
 
 // ------------------------------------------------------------------------------ feasibility
@@ -770,14 +755,14 @@ TEST(FlightSensors, NoisyStepResetAndWriteObservationAllocateNothing) {
   Rng rng(2, 0);
   env.Reset(rng);
   const std::vector<float> a = Act(0.2f, -0.1f, 0.05f, 0.3f);
-  const int64_t before = g_allocations.load();
+  const int64_t before = counterswarm::testing::AllocationCount();
   for (int t = 0; t < 700; ++t) {
     if (env.done()) env.Reset(rng);
     env.Step(a);
     env.WriteObservation(o.view);
     (void)env.StateHash();
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(counterswarm::testing::AllocationCount() - before, 0);
 }
 
 TEST(FlightSensors, VelocityControllerOnNoisyObservationsStaysNearTheGoal) {
