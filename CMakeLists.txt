@@ -52,7 +52,25 @@ endif()
 
 add_subdirectory(bench)
 add_subdirectory(apps/counterswarm)
+# The report viewer bundle (viewer/, TypeScript + Vite; skipped with a message without node).
+add_subdirectory(viewer)
 add_subdirectory(tests)
+
+# Python bindings (python/, docs/python.md) for Debian's /usr/bin/python3 when pybind11 is
+# found (pybind11-dev); not in sanitizer builds (the interpreter is not instrumented).
+if(NOT COUNTERSWARM_SANITIZE)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND AND Python_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 or Python development files not found: no Python bindings")
+  endif()
+endif()
 
 # `cmake --install build/release --prefix P` (or `make install PREFIX=P`): the binary in
 # P/bin, airframes and presets in P/share/counterswarm/{airframes,configs}, docs in

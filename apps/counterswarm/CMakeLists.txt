@@ -2,6 +2,9 @@
 file(GLOB CS_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(counterswarm ${CS_APP_SOURCES})
 target_link_libraries(counterswarm PRIVATE cs_common cs_io CLI11::CLI11)
+# zlib: `counterswarm report` deflates the replays' frames (report.cc, docs/report.md).
+find_package(ZLIB REQUIRED)
+target_link_libraries(counterswarm PRIVATE ZLIB::ZLIB)
 # Modules add themselves to the app as they appear (the app sits on top of every layer).
 foreach(lib cs_physics cs_control cs_world cs_comms cs_env cs_baselines cs_eval cs_nn cs_rl cs_bench)
   if(TARGET ${lib})

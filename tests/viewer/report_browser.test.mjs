@@ -1,0 +1,429 @@
+// Browser tests of `counterswarm report` (docs/report.md), in headless Debian chromium
+// driven by playwright-core: the test makes small runs itself (fly, formation run,
+// perimeter baselines replays, dogfight play, a tiny perimeter train when libtorch is
+// built, synthetic metrics for the compare view), writes their reports and checks each
+// page: no console errors, canvas not blank (pixel statistics), the scrub bar moves the
+// frame, drawn agents sit at the replay's numbers for that frame, series counts and axis
+// ranges of the plots, one series per run in the compare view, and clear messages for bad
+// input. Screenshots land in $CS_ARTIFACTS. Run by ctest (viewer_browser).
+import { test, before, after } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync, spawnSync } from "node:child_process";
+import { mkdirSync, rmSync, writeFileSync, readFileSync, cpSync, readdirSync } from "node:fs";
+import { join } from "node:path";
+
+const BIN = process.env.COUNTERSWARM;
+const WORK = process.env.CS_TEST_DIR;
+const ART = process.env.CS_ARTIFACTS;
+const TORCH = process.env.CS_HAVE_TORCH === "1";
+const LEAGUE = process.env.CS_LEAGUE_SAMPLE; // bench/results/dogfight-league-400k
+for (const [k, v] of Object.entries({ COUNTERSWARM: BIN, CS_TEST_DIR: WORK, CS_ARTIFACTS: ART, CS_PLAYWRIGHT: process.env.CS_PLAYWRIGHT })) {
+  assert.ok(v, `${k} must be set (tests/viewer/CMakeLists.txt sets it)`);
+}
+const { chromium } = await import(process.env.CS_PLAYWRIGHT);
+
+let browser;
+const cs = (...args) => execFileSync(BIN, args, { encoding: "utf8", stdio: ["ignore", "pipe", "pipe"] });
+const dir = (name) => join(WORK, name);
+
+function report(args) {
+  const r = spawnSync(BIN, ["report", ...args], { encoding: "utf8" });
+  assert.equal(r.status, 0, `counterswarm report ${args.join(" ")} failed:\n${r.stderr}`);
+  return r;
+}
+
+/** Metrics CSV with known values: team_reward = base + step/1000 + seed, win_rate in [0, 1]. */
+function syntheticRun(name, base, seed, rows = 50) {
+  const d = dir(name);
+  mkdirSync(d, { recursive: true });
+  let csv = "env_steps,team_reward,win_rate,episode_length\n";
+  for (let i = 1; i <= rows; i++) csv += `${i * 1000},${base + i + seed},${i / rows},${100 + (i % 7)}\n`;
+  writeFileSync(join(d, "metrics.csv"), csv);
+  writeFileSync(join(d, "meta.json"), JSON.stringify({ program: "counterswarm", version: "test", command_line: `synthetic ${name}` }));
+  return d;
+}
+
+/** Opens a report; collects console errors and page errors; waits for the viewer. */
+async function open(file, shot) {
+  const page = await browser.newPage({ viewport: { width: 1200, height: 900 } });
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(e.message));
+  await page.goto("file://" + file);
+  await page.waitForFunction(() => window.__cs && window.__cs.ready, null, { timeout: 20000 });
+  if (shot) await page.screenshot({ path: join(ART, shot), fullPage: true });
+  return { page, errors };
+}
+
+/** Pixel statistics of player i's canvas: non-white fraction and distinct colours. */
+async function canvasStats(page, i = 0) {
+  return page.evaluate((i) => {
+    const c = window.__cs.players[i].canvas;
+    const px = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
+    let ink = 0; const colors = new Set();
+    for (let k = 0; k < px.length; k += 4) {
+      if (px[k] < 250 || px[k + 1] < 250 || px[k + 2] < 250) ink++;
+      colors.add((px[k] << 16) | (px[k + 1] << 8) | px[k + 2]);
+    }
+    return { ink: ink / (px.length / 4), colors: colors.size };
+  }, i);
+}
+
+/** The same statistics for player i's WebGL canvas (drawn with preserveDrawingBuffer). */
+async function webglStats(page, i = 0) {
+  return page.evaluate(async (i) => {
+    const src = window.__cs.players[i].view3d.canvas;
+    const c = document.createElement("canvas");
+    c.width = src.width; c.height = src.height;
+    const ctx = c.getContext("2d");
+    ctx.drawImage(src, 0, 0);
+    const px = ctx.getImageData(0, 0, c.width, c.height).data;
+    let ink = 0; const colors = new Set();
+    for (let k = 0; k < px.length; k += 4) {
+      if (px[k] < 250 || px[k + 1] < 250 || px[k + 2] < 250) ink++;
+      colors.add((px[k] << 16) | (px[k + 1] << 8) | px[k + 2]);
+    }
+    return { ink: ink / (px.length / 4), colors: colors.size };
+  }, i);
+}
+
+async function pixel(page, i, x, y) {
+  return page.evaluate(([i, x, y]) => [...window.__cs.players[i].canvas.getContext("2d").getImageData(Math.round(x), Math.round(y), 1, 1).data].slice(0, 3), [i, x, y]);
+}
+
+/** Moves player i's scrub bar to frame f as a user would (input event). */
+async function scrubTo(page, i, f) {
+  const bar = page.locator(".cs-player .cs-scrub").nth(i);
+  await bar.evaluate((el, f) => { el.value = String(f); el.dispatchEvent(new Event("input", { bubbles: true })); }, f);
+  return page.evaluate((i) => window.__cs.players[i].frame, i);
+}
+
+const hex = (h) => [1, 3, 5].map((k) => parseInt(h.slice(k, k + 2), 16));
+const TEAM = ["#1f77b4", "#d62728"].map(hex);
+
+before(async () => {
+  rmSync(WORK, { recursive: true, force: true });
+  rmSync(ART, { recursive: true, force: true });
+  mkdirSync(WORK, { recursive: true });
+  mkdirSync(ART, { recursive: true });
+  cs("fly", "--drones", "3", "--out", dir("fly"));
+  cs("formation", "run", "--out", dir("formation"));
+  cs("perimeter", "baselines", "--episodes", "1", "--baselines", "greedy,random", "--replay", join(dir("perimeter"), "replays"));
+  try { cs("dogfight", "play", "scripted", "random", "--episodes", "1", "--out", dir("dogfight")); } catch { /* needs the rl module */ }
+  if (TORCH) cs("perimeter", "train", "--embedding", "mean", "--steps", "16384", "--out", dir("train"));
+  browser = await chromium.launch({ executablePath: process.env.CS_CHROMIUM || "/usr/bin/chromium", args: ["--no-sandbox"] });
+});
+after(async () => { await browser?.close(); });
+
+test("perimeter replays: canvas drawn, scrub moves the frame, agents drawn at the replay's positions", async () => {
+  report([dir("perimeter")]);
+  const { page, errors } = await open(join(dir("perimeter"), "report.html"), "perimeter.png");
+  assert.deepEqual(errors, []);
+  assert.equal(await page.evaluate(() => window.__cs.players.length), 1);
+  const s0 = await canvasStats(page);
+  assert.ok(s0.ink > 0.01 && s0.colors >= 4, `canvas looks blank: ${JSON.stringify(s0)}`);
+
+  const replay = JSON.parse(readFileSync(join(dir("perimeter"), "replays", "perimeter-greedy.json"), "utf8"));
+  const n = replay.agents.length, frames = replay.frames.count;
+  const f = Math.floor(frames / 2);
+  assert.equal(await scrubTo(page, 0, f), f, "the scrub bar sets the frame");
+  assert.match(await page.locator(".cs-frame").first().textContent(), new RegExp(`^frame ${f}/${frames - 1}`));
+  const view = await page.evaluate(() => window.__cs.players[0].view);
+  const pos = replay.frames.position[f], alive = replay.frames.alive[f];
+  let checked = 0;
+  for (let a = 0; a < n; a++) {
+    const [x, y] = [pos[2 * a], pos[2 * a + 1]];
+    // Skip agents that overlap another one of a different colour.
+    const crowded = [...Array(n).keys()].some((b) => b !== a && Math.hypot(pos[2 * b] - x, pos[2 * b + 1] - y) < 0.6 &&
+      (replay.agents[b].team !== replay.agents[a].team || alive[b] !== alive[a]));
+    if (crowded || !alive[a]) continue;
+    const sx = view.width / 2 + (x - view.cx) * view.scale, sy = view.height / 2 - (y - view.cy) * view.scale;
+    const got = await page.evaluate(([a]) => window.__cs.players[0].agentScreen(a), [a]);
+    assert.ok(Math.abs(got[0] - sx) < 1e-3 && Math.abs(got[1] - sy) < 1e-3, `agent ${a}: viewer ${got} vs replay ${[sx, sy]}`);
+    assert.deepEqual(await pixel(page, 0, sx, sy), TEAM[replay.agents[a].team], `agent ${a} at frame ${f} is not drawn at (${x}, ${y})`);
+    checked++;
+  }
+  assert.ok(checked >= 3, `only ${checked} agents checked`);
+  // Another frame draws something else.
+  const before = await page.evaluate(() => window.__cs.players[0].canvas.toDataURL());
+  await scrubTo(page, 0, frames - 1);
+  assert.notEqual(await page.evaluate(() => window.__cs.players[0].canvas.toDataURL()), before);
+  // Play advances the frame; step buttons move by one.
+  await scrubTo(page, 0, 0);
+  await page.locator(".cs-play").first().click();
+  await page.waitForFunction(() => window.__cs.players[0].frame > 3, null, { timeout: 5000 });
+  await page.locator(".cs-play").first().click();
+  const at = await page.evaluate(() => window.__cs.players[0].frame);
+  await page.locator(".cs-step").first().click();
+  assert.equal(await page.evaluate(() => window.__cs.players[0].frame), at + 1);
+  // Second replay opens on demand and plays too.
+  await page.locator("details.cs-replay summary").nth(1).click();
+  await page.waitForFunction(() => window.__cs.players.length === 2);
+  assert.ok((await canvasStats(page, 1)).ink > 0.01);
+  await page.close();
+});
+
+test("fly and dogfight replays in 3D (three.js) and 2D top-down, formation in 2D", async () => {
+  for (const name of ["fly", "formation", "dogfight"]) {
+    if (name === "dogfight" && !readdirSync(WORK).includes("dogfight")) continue;
+    report([dir(name)]);
+    const { page, errors } = await open(join(dir(name), "report.html"), `${name}.png`);
+    assert.deepEqual(errors, [], name);
+    assert.equal(await page.evaluate(() => window.__cs.errors.length), 0, name);
+    const webgl = await page.evaluate(() => !!document.createElement("canvas").getContext("webgl"));
+    if (!webgl) console.log(`# ${name}: this chromium has no WebGL; the 3D checks are skipped`);
+    if (name !== "formation" && webgl) {
+      // 3D by default (three.js): the WebGL canvas shows something and changes with the frame.
+      assert.equal(await page.evaluate(() => window.__cs.players[0].mode), "3d", `${name}: not in 3D`);
+      const s3 = await webglStats(page);
+      assert.ok(s3.ink > 0.01 && s3.colors >= 8, `${name}: 3D canvas looks blank ${JSON.stringify(s3)}`);
+      const before = await page.evaluate(() => window.__cs.players[0].view3d.canvas.toDataURL());
+      const last = await page.evaluate(() => window.__cs.players[0].replay.count - 1);
+      await scrubTo(page, 0, last);
+      assert.notEqual(await page.evaluate(() => window.__cs.players[0].view3d.canvas.toDataURL()), before, `${name}: 3D view did not change with the frame`);
+      await page.locator(".cs-player").first().screenshot({ path: join(ART, `${name}-3d.png`) });
+      await page.locator(".cs-view").first().selectOption("2d");
+      await scrubTo(page, 0, 0);
+    } else if (name !== "formation") {
+      await page.evaluate(() => window.__cs.players[0].setMode("2d"));
+    }
+    const s = await canvasStats(page);
+    assert.ok(s.ink > 0.002 && s.colors >= 3, `${name}: canvas looks blank ${JSON.stringify(s)}`);
+    const count = await page.evaluate(() => window.__cs.players[0].replay.count);
+    assert.equal(await scrubTo(page, 0, count - 1), count - 1);
+    const p = await page.evaluate(() => window.__cs.players[0].agentScreen(0));
+    const px = await pixel(page, 0, p[0], p[1]);
+    assert.ok(px.some((v) => v < 240), `${name}: nothing drawn at agent 0 (${p}) on the last frame: ${px}`);
+    // Follow an agent: the view centres on it.
+    await page.locator(".cs-follow").first().selectOption("0");
+    const c = await page.evaluate(() => window.__cs.players[0].agentScreen(0));
+    assert.ok(Math.abs(c[0] - 360) < 1 && Math.abs(c[1] - 240) < 1, `${name}: follow did not centre agent 0: ${c}`);
+    await page.close();
+  }
+});
+
+test("learning curves: one series per chart, axis ranges of the data; compare: one series per run", async () => {
+  const a1 = syntheticRun("attention-s1", 100, 1), a2 = syntheticRun("attention-s2", 100, 2), m1 = syntheticRun("mean-s1", 0, 1);
+  report([a1]);
+  let { page, errors } = await open(join(a1, "report.html"), "curves-single.png");
+  assert.deepEqual(errors, []);
+  let charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  assert.deepEqual(charts.map((c) => c.title), ["team_reward", "win_rate", "episode_length"]);
+  for (const c of charts) assert.equal(c.series, 1, c.title);
+  assert.deepEqual(charts[0].x, [1000, 50000]);
+  assert.deepEqual(charts[0].y, [102, 151]);
+  assert.deepEqual(charts[1].y, [0.02, 1]);
+  // uPlot drew each chart: a canvas and a legend row per series (+ x).
+  assert.equal(await page.locator(".cs-chart canvas").count(), 3);
+  assert.equal(await page.locator(".cs-chart").first().locator(".u-series").count(), 2);
+  // x from 1000 to 50000 (< 3 decades): "log x" offered, off.
+  assert.equal(await page.locator(".cs-logx").count(), 1);
+  assert.equal(await page.locator(".cs-logx").isChecked(), false);
+  assert.ok(charts.every((c) => !c.logX));
+  // Smoothing changes the curve, not the series count.
+  await page.evaluate(() => window.__cs.smoothing(0.9));
+  charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  assert.equal(charts[0].series, 1);
+  assert.ok(charts[0].y[1] < 151, "smoothing lowers the last peak");
+  await page.close();
+
+  const out = join(WORK, "compare.html");
+  report([a1, a2, m1, "--out", out]);
+  ({ page, errors } = await open(out, "compare.png"));
+  assert.deepEqual(errors, []);
+  charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  for (const c of charts) assert.equal(c.series, 3, `${c.title}: one series per run`);
+  assert.deepEqual(charts[0].labels, ["attention-s1", "attention-s2", "mean-s1"]);
+  assert.deepEqual(charts[0].y, [2, 152]);
+  // Mean and min-max band over seeds: attention (2 seeds) and mean (1).
+  await page.locator(".cs-bands").check();
+  charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  assert.deepEqual(charts[0].labels, ["attention mean (2)", "mean-s1"]);
+  await page.screenshot({ path: join(ART, "compare-bands.png"), fullPage: true });
+  await page.close();
+});
+
+test("log x axis: on by default when x spans more than three decades, toggled by its box", async () => {
+  const d = dir("logx");
+  mkdirSync(d, { recursive: true });
+  let csv = "env_steps,team_reward,win_rate\n";
+  for (let i = 0; i <= 50; i++) csv += `${Math.round(10 ** (i / 10))},${i},${i / 50}\n`; // 1 .. 100000
+  writeFileSync(join(d, "metrics.csv"), csv);
+  report([d]);
+  const { page, errors } = await open(join(d, "report.html"), "curves-logx.png");
+  assert.deepEqual(errors, []);
+  const state = () => page.evaluate(() => window.__cs.charts.map((c) => ({ ...c.info, distr: c.plot.scales.x.distr, mid: [1, 100, 10000].map((v) => c.plot.valToPos(v, "x")) })));
+  let charts = await state();
+  assert.equal(await page.locator(".cs-logx").isChecked(), true);
+  for (const c of charts) {
+    assert.equal(c.logX, true, c.title);
+    assert.equal(c.distr, 3, `${c.title}: uPlot x scale is not logarithmic`);
+    assert.deepEqual(c.x, [1, 100000]);
+    // Equal ratios are equal distances on a log axis.
+    assert.ok(Math.abs((c.mid[1] - c.mid[0]) - (c.mid[2] - c.mid[1])) < 1, `${c.title}: ${c.mid}`);
+  }
+  await page.locator(".cs-logx").uncheck();
+  charts = await state();
+  for (const c of charts) {
+    assert.equal(c.logX, false);
+    assert.equal(c.distr, 1);
+    assert.deepEqual(c.x, [1, 100000]);
+    assert.ok((c.mid[2] - c.mid[1]) > 50 * (c.mid[1] - c.mid[0]), `${c.title}: linear x expected`);
+  }
+  assert.equal(charts[0].series, 1);
+  await page.close();
+  // x starting at 0: no log x offered.
+  const z = dir("logx-zero");
+  mkdirSync(z, { recursive: true });
+  writeFileSync(join(z, "metrics.csv"), "env_steps,team_reward\n0,1\n10,2\n100000,3\n");
+  report([z]);
+  const o = await open(join(z, "report.html"));
+  assert.equal(await o.page.locator(".cs-logx").count(), 0);
+  assert.equal(await o.page.evaluate(() => window.__cs.charts[0].info.logX), false);
+  await o.page.close();
+});
+
+test("a real training run: metrics curves, run info, then its evaluation table and replays", { skip: !TORCH && "needs libtorch (perimeter train)" }, async () => {
+  report([dir("train")]);
+  const { page, errors } = await open(join(dir("train"), "report.html"), "train.png");
+  assert.deepEqual(errors, []);
+  const titles = await page.evaluate(() => window.__cs.charts.map((c) => c.info.title));
+  for (const t of ["team_reward", "win_rate", "episode_length", "policy_loss", "value_loss", "entropy", "learning_rate", "env_steps_per_s"]) {
+    assert.ok(titles.includes(t), `no ${t} chart`);
+  }
+  assert.match(await page.locator(".cs-meta").textContent(), /command_line.*perimeter train/);
+  assert.match(await page.locator(".cs-no-replays").textContent(), /no replays in .*expected replays\/\*\.json/);
+  await page.close();
+
+  // Evaluated: the eval table (learned rows and baseline rows) and the eval replays.
+  const ev = dir("train-eval");
+  cpSync(dir("train"), ev, { recursive: true });
+  cs("perimeter", "eval", ev, "--episodes", "4", "--sizes", "3", "--quiet");
+  report([ev]);
+  const o = await open(join(ev, "report.html"), "train-eval.png");
+  assert.deepEqual(o.errors, []);
+  const rows = JSON.parse(readFileSync(join(ev, "eval.json"), "utf8")).rows;
+  assert.equal(await o.page.locator(".cs-eval-table tr.cs-baseline").count(), rows.filter((r) => r.mode === "baseline").length);
+  assert.equal(await o.page.locator(".cs-eval-table tr.cs-learned").count(), rows.filter((r) => r.mode !== "baseline").length);
+  assert.equal(await o.page.locator("details.cs-replay").count(), 3);
+  assert.ok((await canvasStats(o.page)).ink > 0.01);
+  await o.page.close();
+});
+
+test("league: Elo table and tournament heat map", { skip: !LEAGUE && "no league sample" }, async () => {
+  const d = dir("league");
+  cpSync(LEAGUE, d, { recursive: true });
+  report([d]);
+  const { page, errors } = await open(join(d, "report.html"), "league.png");
+  assert.deepEqual(errors, []);
+  const t = JSON.parse(readFileSync(join(d, "eval", "tournament.json"), "utf8"));
+  const n = t.players.length;
+  assert.equal(await page.locator(".cs-heatmap td.cs-heat").count(), n * n);
+  assert.equal(await page.locator(".cs-elo tr").count(), n + 1);
+  assert.equal(await page.locator(".cs-elo tr").nth(1).locator("td").first().textContent(), "scripted");
+  const w = t.wins[1][0], l = t.losses[1][0], dr = t.draws[1][0];
+  const score = Number(await page.locator(".cs-heatmap tr").nth(2).locator("td").nth(0).getAttribute("data-score"));
+  assert.ok(Math.abs(score - (w + dr / 2) / (w + l + dr)) < 1e-12);
+  // One series per generation.
+  const charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  assert.equal(charts[0].series, readdirSync(d).filter((x) => /^g\d+$/.test(x)).length);
+  await page.close();
+});
+
+test("compare leagues: one series per league (its last generation), or one per generation", { skip: !LEAGUE && "no league sample" }, async () => {
+  const la = dir("league-a"), lb = dir("league-b");
+  cpSync(LEAGUE, la, { recursive: true });
+  cpSync(LEAGUE, lb, { recursive: true });
+  const gens = readdirSync(la).filter((x) => /^g\d+$/.test(x)).sort((x, y) => Number(x.slice(1)) - Number(y.slice(1)));
+  const last = gens[gens.length - 1];
+  // league-b gets a generation g10: natural order makes it the last (not g2 < g10 < g5 ...).
+  mkdirSync(join(lb, "g10"));
+  const rows = readFileSync(join(lb, last, "metrics.csv"), "utf8").trim().split("\n");
+  const cols = rows[0].split(","), ti = cols.indexOf("team_reward"), xi = cols.indexOf("env_steps");
+  const g10 = [rows[0], ...rows.slice(1).map((r) => { const c = r.split(","); c[ti] = "123.5"; return c.join(","); })];
+  writeFileSync(join(lb, "g10", "metrics.csv"), g10.join("\n") + "\n");
+  const out = join(WORK, "compare-leagues.html");
+  report([la, lb, "--out", out]);
+  const { page, errors } = await open(out, "compare-leagues.png");
+  assert.deepEqual(errors, []);
+  let charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  const reward = charts.find((c) => c.title === "team_reward");
+  assert.deepEqual(reward.labels, [`league-a (${last})`, "league-b (g10)"]);
+  for (const c of charts) assert.equal(c.series, 2, `${c.title}: one series per league`);
+  const lastRows = readFileSync(join(la, last, "metrics.csv"), "utf8").trim().split("\n").slice(1).map((r) => r.split(",").map(Number));
+  const want = lastRows.map((r) => r[ti]).concat([123.5]);
+  assert.deepEqual(reward.y, [Math.min(...want), Math.max(...want)]);
+  assert.deepEqual(reward.x, [Math.min(...lastRows.map((r) => r[xi])), Math.max(...lastRows.map((r) => r[xi]))]);
+  // Every generation: one series per league and generation.
+  await page.locator(".cs-generations").check();
+  charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  const r2 = charts.find((c) => c.title === "team_reward");
+  assert.equal(r2.series, 2 * gens.length + 1);
+  assert.deepEqual(r2.labels.slice(0, 2), [`league-a/${gens[0]}`, `league-a/${gens[1]}`]);
+  assert.equal(await page.locator(".cs-compare-curves .cs-chart[data-title=team_reward]").count(), 1);
+  await page.locator(".cs-generations").uncheck();
+  charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
+  assert.equal(charts.find((c) => c.title === "team_reward").series, 2);
+  await page.close();
+});
+
+test("bad input: clear messages in the page and on the CLI, never a blank page", async () => {
+  const d = dir("bad");
+  mkdirSync(join(d, "replays"), { recursive: true });
+  const good = readFileSync(join(dir("perimeter"), "replays", "perimeter-greedy.json"), "utf8");
+  const j = JSON.parse(good);
+  writeFileSync(join(d, "replays", "a-newer.json"), JSON.stringify({ ...j, version: "2.0" }));
+  writeFileSync(join(d, "replays", "b-truncated.json"), good.slice(0, good.length / 2));
+  const bad = structuredClone(j);
+  bad.frames.position[3] = bad.frames.position[3].slice(1);
+  writeFileSync(join(d, "replays", "c-lengths.json"), JSON.stringify(bad));
+  writeFileSync(join(d, "replays", "d-good.json"), good);
+  writeFileSync(join(d, "metrics.csv"), "");
+  writeFileSync(join(d, "meta.json"), good.slice(0, 20));
+  const r = report([d]);
+  assert.match(r.stderr, /warning: .*a-newer\.json.*version/);
+  assert.match(r.stderr, /warning: .*b-truncated\.json/);
+  assert.match(r.stderr, /warning: .*c-lengths\.json/);
+  assert.match(r.stderr, /warning: .*metrics\.csv: no data rows/);
+  assert.match(r.stderr, /warning: .*meta\.json: not valid JSON/);
+  const strict = spawnSync(BIN, ["report", d, "--strict", "--out", join(WORK, "strict.html")], { encoding: "utf8" });
+  assert.equal(strict.status, 2);
+  const { page, errors } = await open(join(d, "report.html"), "bad-input.png");
+  assert.deepEqual(errors, []);
+  const text = await page.locator("body").textContent();
+  assert.match(text, /a-newer\.json.*(newer|version)/);
+  assert.match(text, /b-truncated\.json/);
+  assert.match(text, /c-lengths\.json/);
+  assert.match(text, /metrics\.csv: no data rows/);
+  // The good replay still plays.
+  await page.locator("details.cs-replay summary").nth(3).click();
+  await page.waitForFunction(() => window.__cs.players.length === 1);
+  assert.ok((await canvasStats(page)).ink > 0.01);
+  await page.close();
+
+  // The page itself: data of a newer report version, and a truncated page.
+  const html = readFileSync(join(d, "report.html"), "utf8");
+  const v = html.lastIndexOf('"version":1}');
+  assert.ok(v > 0, "the report data ends with its version");
+  writeFileSync(join(WORK, "newer.html"), html.slice(0, v) + '"version":99}' + html.slice(v + 12));
+  let p = await open(join(WORK, "newer.html"));
+  assert.match(await p.page.locator(".cs-error").first().textContent(), /version 99 is newer than this viewer/);
+  await p.page.close();
+  const cut = html.indexOf("</script>");
+  writeFileSync(join(WORK, "truncated-data.html"), html.slice(0, cut - 200) + html.slice(cut));
+  p = await open(join(WORK, "truncated-data.html"));
+  assert.match(await p.page.locator(".cs-error").first().textContent(), /not valid JSON.*truncated/);
+  await p.page.close();
+  // Corrupt compressed frames (the zlib header overwritten): a message naming the replay
+  // and the channel, no page error.
+  const per = readFileSync(join(dir("perimeter"), "report.html"), "utf8");
+  const m = /"frames":\{"([a-z_]+)":"/.exec(per);
+  assert.ok(m && per.includes('"encoding":"f32-xor-shuffle-deflate-base64"'), "the report's frames are compressed");
+  const at = m.index + m[0].length;
+  writeFileSync(join(WORK, "corrupt-frames.html"), per.slice(0, at) + "QUJDREVG" + per.slice(at + 8));
+  p = await open(join(WORK, "corrupt-frames.html"));
+  assert.deepEqual(p.errors, []);
+  assert.match(await p.page.locator(".cs-replay .cs-error").first().textContent(), new RegExp(`perimeter-greedy\\.json: frames\\.${m[1]}: cannot inflate the compressed frames`));
+  assert.equal(await p.page.evaluate(() => window.__cs.players.length), 0);
+  await p.page.close();
+});

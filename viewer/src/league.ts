@@ -1,0 +1,73 @@
+// Self-play league (docs/league.md): the tournament's win-rate matrix as a heat map (row
+// player's score against the column player: (wins + draws / 2) / games) and the Elo table.
+import { RunData, Tournament } from "./data";
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls = "", text = ""): HTMLElementTagNameMap[K] {
+  const e = document.createElement(tag);
+  if (cls) e.className = cls;
+  if (text) e.textContent = text;
+  return e;
+}
+
+/** Red (0) - white (0.5) - blue (1). */
+export function heatColor(v: number): string {
+  if (!Number.isFinite(v)) return "#eee";
+  const t = Math.max(0, Math.min(1, v));
+  const lerp = (a: number, b: number, f: number) => Math.round(a + (b - a) * f);
+  return t < 0.5
+    ? `rgb(${lerp(214, 255, t * 2)},${lerp(39, 255, t * 2)},${lerp(40, 255, t * 2)})`
+    : `rgb(${lerp(255, 31, (t - 0.5) * 2)},${lerp(255, 119, (t - 0.5) * 2)},${lerp(255, 180, (t - 0.5) * 2)})`;
+}
+
+export function leagueSection(run: RunData, parent: HTMLElement) {
+  const sec = el("section", "cs-league");
+  sec.append(el("h3", "", "League"));
+  parent.append(sec);
+  const league = run.league ?? {};
+  const pool = Array.isArray(league.pool) ? league.pool : [];
+  sec.append(el("p", "cs-note", `${pool.length} generation(s) in the pool`));
+  const t = run.tournament as Tournament | null;
+  if (!t || !Array.isArray(t.players)) {
+    sec.append(el("p", "cs-note", "no tournament yet (eval/tournament.json): run `counterswarm dogfight eval RUN_DIR`"));
+    return;
+  }
+  const names = t.players.map((p) => p.name);
+  const n = names.length;
+  const ok = (m: unknown) => Array.isArray(m) && m.length === n && m.every((r) => Array.isArray(r) && r.length === n);
+  if (!ok(t.wins) || !ok(t.losses) || !ok(t.draws)) {
+    throw new Error(`eval/tournament.json: wins, losses and draws must be ${n} × ${n} matrices (one row and column per player)`);
+  }
+  // Elo table, best first.
+  const elo = el("table", "cs-table cs-elo");
+  elo.append(Object.assign(el("tr"), { innerHTML: "<th>player</th><th>Elo</th><th>95 %</th><th>score</th><th>vs past</th>" }));
+  for (const p of [...t.players].sort((a, b) => b.elo - a.elo)) {
+    const tr = el("tr");
+    tr.append(el("td", "", p.name), el("td", "cs-num", p.elo.toFixed(0)),
+      el("td", "cs-num", p.elo_95 ? `${p.elo_95[0].toFixed(0)} … ${p.elo_95[1].toFixed(0)}` : "—"),
+      el("td", "cs-num", p.score !== undefined ? p.score.toFixed(3) : "—"),
+      el("td", "cs-num", typeof p.vs_past_win_rate === "number" ? `${(100 * p.vs_past_win_rate).toFixed(1)} %` : "—"));
+    elo.append(tr);
+  }
+  sec.append(el("h4", "", "Elo (random = 0)"), elo);
+  // Heat map.
+  const heat = el("table", "cs-heatmap");
+  const head = el("tr");
+  head.append(el("th", "", "row vs column"));
+  for (const c of names) head.append(el("th", "", c));
+  heat.append(head);
+  for (let i = 0; i < n; i++) {
+    const tr = el("tr");
+    tr.append(el("th", "", names[i]));
+    for (let j = 0; j < n; j++) {
+      const games = t.wins[i][j] + t.losses[i][j] + t.draws[i][j];
+      const score = games ? (t.wins[i][j] + 0.5 * t.draws[i][j]) / games : NaN;
+      const td = el("td", "cs-heat", i === j || !games ? "" : score.toFixed(2));
+      td.style.background = i === j ? "#fff" : heatColor(score);
+      td.title = `${names[i]} vs ${names[j]}: ${t.wins[i][j]} wins, ${t.losses[i][j]} losses, ${t.draws[i][j]} draws`;
+      td.dataset.score = String(score);
+      tr.append(td);
+    }
+    heat.append(tr);
+  }
+  sec.append(el("h4", "", "Tournament: score of the row player against the column player"), heat);
+}
