@@ -48,6 +48,7 @@
 #include "counterswarm/io/atomic_file.h"
 #include "counterswarm/io/replay.h"
 #include "counterswarm/io/run_dir.h"
+#include "counterswarm/io/svg_plot.h"
 
 namespace counterswarm::app {
 namespace {
@@ -508,20 +509,6 @@ std::string ScriptSafeJs(const std::string& js) {
   return out;
 }
 
-std::string HtmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 void RunReportCommand(const ReportOptions& o) {
   // Run dirs: each must exist; a folder of runs (no run files, run subfolders) expands.
   std::vector<fs::path> dirs;
@@ -584,7 +571,7 @@ void RunReportCommand(const ReportOptions& o) {
   std::string html;
   html.reserve(bundle->size() + 4096);
   html += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>";
-  html += HtmlEscape(title);
+  html += io::XmlEscape(title);
   html += "</title>\n<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
           "</head><body>\n<div id=\"cs-root\"><p id=\"cs-loading\">Loading the report... (this "
           "page needs JavaScript)</p></div>\n<script id=\"cs-report-data\" "

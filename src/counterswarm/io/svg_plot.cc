@@ -15,19 +15,6 @@ namespace {
 constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                     "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 struct Axis {
   bool log = false;
@@ -78,6 +65,20 @@ std::vector<std::pair<double, std::string>> Ticks(const Axis& a) {
 
 }  // namespace
 
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions& o) {
   for (const auto& s : series) {
     ThrowUnless(s.x.size() == s.y.size(), "plot series '{}': {} x values but {} y values", s.name,
@@ -123,30 +124,30 @@ std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions
       o.width, o.height);
   if (!o.title.empty()) {
     svg += fmt::format("<text x=\"{:.1f}\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">{}</text>\n",
-                       ml + pw / 2, Escape(o.title));
+                       ml + pw / 2, XmlEscape(o.title));
   }
   // Grid and ticks.
   for (const auto& [t, label] : Ticks(ax)) {
     const double x = ml + (t - ax.lo) / (ax.hi - ax.lo) * pw;
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{0:.1f}\" y2=\"{2:.1f}\" stroke=\"#e5e5e5\"/>\n"
                        "<text x=\"{0:.1f}\" y=\"{3:.1f}\" text-anchor=\"middle\">{4}</text>\n",
-                       x, mt, mt + ph, mt + ph + 16, Escape(label));
+                       x, mt, mt + ph, mt + ph + 16, XmlEscape(label));
   }
   for (const auto& [t, label] : Ticks(ay)) {
     const double y = mt + ph - (t - ay.lo) / (ay.hi - ay.lo) * ph;
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#e5e5e5\"/>\n"
                        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5}</text>\n",
-                       ml, y, ml + pw, ml - 6, y + 4, Escape(label));
+                       ml, y, ml + pw, ml - 6, y + 4, XmlEscape(label));
   }
   svg += fmt::format("<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"none\" stroke=\"#333\"/>\n",
                      ml, mt, pw, ph);
   if (!o.x_label.empty()) {
     svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
-                       ml + pw / 2, H - 14, Escape(o.x_label));
+                       ml + pw / 2, H - 14, XmlEscape(o.x_label));
   }
   if (!o.y_label.empty()) {
     svg += fmt::format("<text transform=\"translate(18,{:.1f}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
-                       mt + ph / 2, Escape(o.y_label));
+                       mt + ph / 2, XmlEscape(o.y_label));
   }
   // Series.
   for (size_t k = 0; k < series.size(); ++k) {
@@ -171,7 +172,7 @@ std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions
     const double ly = mt + 10 + 20.0 * k;
     svg += fmt::format("<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"{3}\" stroke-width=\"2\"/>\n"
                        "<text x=\"{4:.1f}\" y=\"{5:.1f}\">{6}</text>\n",
-                       ml + pw + 12, ly, ml + pw + 36, color, ml + pw + 42, ly + 4, Escape(s.name));
+                       ml + pw + 12, ly, ml + pw + 36, color, ml + pw + 42, ly + 4, XmlEscape(s.name));
   }
   svg += "</svg>\n";
   return svg;

@@ -32,6 +32,10 @@ struct PlotOptions {
   int height = 450;  // px
 };
 
+/// `s` with & < > " replaced by their entities: text for SVG/XML or HTML (svg_plot, the
+/// report page's title).
+std::string XmlEscape(const std::string& s);
+
 /// The figure as a standalone SVG document. Throws Error when a series' x and y differ in
 /// length.
 std::string LinePlotSvg(const std::vector<PlotSeries>& series, const PlotOptions& options);
