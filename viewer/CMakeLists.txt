@@ -41,6 +41,13 @@ add_custom_command(OUTPUT ${CS_VIEWER_DIR}/counterswarm-viewer.js ${CS_VIEWER_DI
   COMMENT "viewer: type check and bundle (vite) into ${CS_VIEWER_DIR}"
   VERBATIM)
 add_custom_target(viewer ALL DEPENDS ${CS_VIEWER_DIR}/counterswarm-viewer.js)
-# An install carries the bundle next to its data (counterswarm report finds it there).
+# An install carries the bundle next to its data (counterswarm report finds it there), and
+# for `report --png` the export script with the one npm package it imports, playwright-core
+# (no dependencies of its own; 14 MB), where node resolves it from the script:
+# <data dir>/viewer/scripts/export-png.mjs and <data dir>/viewer/node_modules/playwright-core.
 install(FILES ${CS_VIEWER_DIR}/counterswarm-viewer.js
         DESTINATION ${CMAKE_INSTALL_DATADIR}/counterswarm/viewer OPTIONAL)
+install(FILES ${here}/scripts/export-png.mjs
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/counterswarm/viewer/scripts)
+install(DIRECTORY ${here}/node_modules/playwright-core
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/counterswarm/viewer/node_modules OPTIONAL)

@@ -166,6 +166,7 @@ struct RunOptions {
   uint64_t seed = 1;
   std::string out;
   bool force = false;
+  bool links = false;  // record who heard whom per round (replay 1.2 "links")
 };
 
 void RunOne(const RunOptions& o) {
@@ -176,6 +177,7 @@ void RunOne(const RunOptions& o) {
   PrepareOutDir(o.out, o.force);
   io::RunDir run(o.out, config::ToTomlString(c), CommandLine());
   env::formation::FormationSim sim(c, o.seed);
+  sim.RecordLinks(o.links);
   const int n = c.agents;
   std::vector<io::ReplayAgent> agents;
   for (int i = 0; i < n; ++i) agents.push_back({i, 0, "agent", 0.1});
@@ -193,6 +195,13 @@ void RunOne(const RunOptions& o) {
     }
     replay.BeginFrame(s.rounds_played());
     replay.Set("position", flat);
+    if (o.links) {  // frame 0 (the spawn) heard nothing
+      std::vector<std::vector<int32_t>> heard(n);
+      if (s.rounds_played() > 0) {
+        for (int i = 0; i < n; ++i) heard[i].assign(s.heard(i).begin(), s.heard(i).end());
+      }
+      replay.SetLinks(std::move(heard));
+    }
   };
   frame(sim);
   replay.AddEvent({{"type", "spawn"}, {"agents", n}});
@@ -247,6 +256,9 @@ RegisterCommand run_cmd(
       cmd.add_option("--agents", o->agents, "number of agents")
           ->default_str(fmt::format("the config's agents ({})", FormationConfig{}.agents));
       cmd.add_option("--seed", o->seed, "trial seed")->check(IntegerIn(0, INT64_MAX));
+      cmd.add_flag("--links", o->links,
+                   "record who heard whom each round in the replay (N x in-degree indices "
+                   "per round; the report draws a selected agent's links)");
       cmd.add_option("--out", o->out, "output run directory (refused if it holds files, see "
                      "--force)")->required();
       AddForceFlag(cmd, &o->force);

@@ -8,6 +8,7 @@
 //                 "meta": {...} | null, "config": [[key, value], ...] | null,
 //                 "metrics": [ {"name", "file", "csv": text} ],      // league: one per generation
 //                 "eval": {"file", "rows": [...]} | null,
+//                 "formation": {"file", "csv": text} | {"file", "error"} | null,  // bench CSV
 //                 "league": {...} | null, "tournament": {...} | null,
 //                 "replays": [ packed replay | {"file", "error"} ],
 //                 "warnings": [text] } ] }
@@ -16,7 +17,10 @@
 // little-endian float32 array per channel, frame-major (frame, agent, value), XOR-delta'd
 // against the previous frame, split into byte planes, zlib-deflated and base64 encoded
 // ("encoding": "f32-xor-shuffle-deflate-base64", DeflateFrames below; the page inflates it
-// with DecompressionStream): 1.8-2.4 bytes per value against the JSON's ~14.
+// with DecompressionStream): 1.8-2.4 bytes per value against the JSON's ~14. A replay with
+// links (replay 1.2: who heard whom) adds "links": {"counts", "senders"}, the same encoding
+// of, per frame and agent, how many senders it heard (stride agents), and all the senders'
+// indices in that order (stride 0): float32 holds indices exactly (agents <= 10^6 < 2^24).
 // `--png DIR` then runs viewer/scripts/export-png.mjs on the written file (ExportPng).
 // Every replay is validated by io::LoadReplay first; one that fails is reported (CLI warning
 // and an error card in the page) and the rest of the report is still written.
@@ -170,8 +174,9 @@ fs::path FindExecutable(const std::string& name) {
   return {};
 }
 
-/// --png: viewer/scripts/export-png.mjs (it needs viewer/node_modules/playwright-core beside
-/// it, so it runs from the source tree): $COUNTERSWARM_EXPORT_PNG, the source tree of a
+/// --png: viewer/scripts/export-png.mjs (it needs node_modules/playwright-core in the folder
+/// above it): $COUNTERSWARM_EXPORT_PNG, an install's <data dir>/viewer/scripts/ (cmake
+/// --install puts playwright-core in <data dir>/viewer/node_modules/), the source tree of a
 /// build-tree binary (<data dir>/../viewer/scripts/), <binary's folder>/../../viewer/scripts/
 /// (build/<name>/counterswarm), <binary's folder>/../viewer/scripts/.
 fs::path FindExportScript() {
@@ -181,7 +186,8 @@ fs::path FindExportScript() {
                 env);
     return env;
   }
-  std::vector<fs::path> candidates{DataDir().parent_path() / "viewer" / "scripts" / kScript};
+  std::vector<fs::path> candidates{DataDir() / "viewer" / "scripts" / kScript,
+                                   DataDir().parent_path() / "viewer" / "scripts" / kScript};
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
@@ -195,8 +201,8 @@ fs::path FindExportScript() {
   std::string looked;
   for (const auto& c : candidates) looked += "\n  " + c.string();
   throw Error(fmt::format(
-      "--png: the PNG export script {} (viewer/scripts/ of the source tree) was not found; "
-      "looked in:{}\nset $COUNTERSWARM_EXPORT_PNG to it",
+      "--png: the PNG export script {} (viewer/scripts/ of the source tree, or of an "
+      "install's data dir) was not found; looked in:{}\nset $COUNTERSWARM_EXPORT_PNG to it",
       kScript, looked));
 }
 
@@ -232,8 +238,10 @@ PngTools FindPngTools() {
   const fs::path playwright = script.parent_path().parent_path() / "node_modules" /
                               "playwright-core";
   ThrowUnless(fs::is_directory(playwright),
-              "--png: {} is missing (the export needs the viewer's npm packages: build the "
-              "viewer target, which runs npm ci)",
+              "--png: {} is missing (the export needs the viewer's npm package "
+              "playwright-core: build the viewer target, which runs npm ci, then install "
+              "again, or point $COUNTERSWARM_EXPORT_PNG at viewer/scripts/export-png.mjs of a "
+              "built source tree)",
               playwright.string());
   return {node, chromium, script};
 }
@@ -350,6 +358,17 @@ json PackReplay(const fs::path& path, const std::string& shown) {
     frames[name] = Base64(DeflateFrames(flat, stride));
   }
   out["frames"] = frames;
+  if (!r.links.empty()) {
+    std::vector<float> counts, senders;
+    for (const auto& frame : r.links) {
+      for (const auto& heard : frame) {
+        counts.push_back(static_cast<float>(heard.size()));
+        for (int32_t s : heard) senders.push_back(static_cast<float>(s));
+      }
+    }
+    out["links"] = {{"counts", Base64(DeflateFrames(counts, r.agents.size()))},
+                    {"senders", Base64(DeflateFrames(senders, 0))}};
+  }
   out["events"] = r.events;
   return out;
 }
@@ -391,8 +410,60 @@ void AddMetrics(const fs::path& file, const std::string& name, RunReport* report
   report->data["metrics"].push_back({{"name", name}, {"file", file.string()}, {"csv", *csv}});
 }
 
+/// `formation bench`'s formation.csv (docs/formation.md), inlined as text for the page's
+/// comparison plots once its header has the columns they draw and every row its cells; a
+/// file that does not is a warning, and the page shows the same message.
+void AddFormation(const fs::path& file, RunReport* report) {
+  json& d = report->data;
+  d["formation"] = nullptr;
+  const auto csv = ReadText(file);
+  if (!csv) return;
+  auto fail = [&](const std::string& what) {
+    const std::string message = file.string() + ": " + what;
+    report->Warn(message);
+    d["formation"] = {{"file", file.string()}, {"error", message}};
+  };
+  std::vector<std::string> lines;
+  std::stringstream in(*csv);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") != std::string::npos) lines.push_back(line);
+  }
+  // The columns the page's plots read (viewer/src/data.ts FORMATION_COLUMNS).
+  const std::vector<std::string> columns{"model",         "agents",      "trials",
+                                         "not_converged", "rounds_mean", "rounds_std",
+                                         "ols_residual_mean", "ols_residual_std"};
+  if (lines.empty()) return fail("empty; expected formation bench's header row (model,agents,...)");
+  auto cells = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, ',');) out.push_back(c);
+    if (!line.empty() && line.back() == ',') out.emplace_back();
+    return out;
+  };
+  const auto header = cells(lines[0]);
+  for (const auto& c : columns) {
+    if (std::find(header.begin(), header.end(), c) == header.end()) {
+      std::string all;
+      for (const auto& k : columns) all += (all.empty() ? "" : ",") + k;
+      return fail(fmt::format("no column '{}' (expected formation bench's columns {}, ...)", c,
+                              all));
+    }
+  }
+  if (lines.size() < 2) return fail("no data rows (expected one row per model and agent count)");
+  for (size_t i = 1; i < lines.size(); ++i) {
+    const size_t n = cells(lines[i]).size();
+    if (n != header.size()) {
+      return fail(fmt::format("line {}: {} values, expected {} (one per column)", i + 1, n,
+                              header.size()));
+    }
+  }
+  d["formation"] = {{"file", file.string()}, {"csv", *csv}};
+}
+
 bool LooksLikeRun(const fs::path& dir) {
-  for (const char* f : {"meta.json", "metrics.csv", "league.json", "config.toml", "replays"}) {
+  for (const char* f : {"meta.json", "metrics.csv", "league.json", "config.toml", "replays",
+                        "formation.csv"}) {
     if (fs::exists(dir / f)) return true;
   }
   return false;
@@ -423,6 +494,7 @@ RunReport ReadRun(const fs::path& dir) {
   }
 
   AddMetrics(dir / "metrics.csv", d["name"].get<std::string>(), &report);
+  AddFormation(dir / "formation.csv", &report);
   d["eval"] = nullptr;
   if (const auto ev = ReadJsonFile(dir / "eval.json", &report)) {
     if (ev->is_object() && (*ev)["rows"].is_array()) {
@@ -528,7 +600,8 @@ void RunReportCommand(const ReportOptions& o) {
     }
     ThrowUnless(!subs.empty(),
                 "{} is not a counterswarm run directory (expected meta.json, metrics.csv, "
-                "league.json, config.toml or replays/ in it, or run directories below it)",
+                "league.json, config.toml, formation.csv or replays/ in it, or run "
+                "directories below it)",
                 arg);
     std::sort(subs.begin(), subs.end());
     dirs.insert(dirs.end(), subs.begin(), subs.end());

@@ -515,6 +515,17 @@ foreach(preset ${cs_presets})
   endif()
 endforeach()
 
+# `counterswarm report` on the command line (report_cli_test.sh): bad input, exit status,
+# atomic output, --png. It needs the viewer bundle, so like the viewer's own tests it is
+# not registered when the viewer is not built (no node/npm; viewer/CMakeLists.txt).
+if(CS_HAVE_VIEWER)
+  add_test(NAME report_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_cli_test.sh
+           $<TARGET_FILE:counterswarm> ${runs}/report-cli)
+  set_tests_properties(report_cli PROPERTIES TIMEOUT 240)  # --png runs headless chromium 3 times
+else()
+  message(STATUS "tests/apps: no viewer build (node/npm missing); report_cli skipped")
+endif()
+
 # Every `counterswarm ...` example of README.md and docs/*.md, shrunk to a small budget,
 # exits 0 (doc_examples.sh lists its shrink rules and the skipped examples with reasons).
 if(TARGET cs_rl_ppo AND TARGET cs_world AND TARGET cs_env_formation)

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `counterswarm report` on the command line (docs/report.md): registered by
-# tests/viewer/CMakeLists.txt (report_cli). Usage: report_cli_test.sh COUNTERSWARM WORK_DIR
+# tests/apps/CMakeLists.txt (report_cli). Usage: report_cli_test.sh COUNTERSWARM WORK_DIR
 set -uo pipefail
 bin=$1 work=$2
 rm -rf "$work" && mkdir -p "$work"
@@ -39,6 +39,14 @@ mkdir -p "$work/bad/replays" && printf '{"format": "counterswarm-replay", "versi
 check bad_replay_warns 0 'warning: .*replays/x.json' -- report "$work/bad"
 check bad_replay_strict 2 'error: --strict: 1 warning' -- report "$work/bad" --strict --out "$work/strict.html"
 [ ! -e "$work/strict.html" ] || { echo "FAIL bad_replay_strict: wrote the report"; fails=$((fails + 1)); }
+# formation bench's formation.csv: a bad or empty one is a warning naming it and what is
+# wrong (the page shows it too); --strict makes it an error. A folder with only that file
+# is a run.
+mkdir -p "$work/fbad" "$work/fempty" && printf 'model,agents\nfull,25\n' > "$work/fbad/formation.csv" && : > "$work/fempty/formation.csv"
+check formation_bad_csv 0 "warning: .*fbad/formation.csv: no column 'trials'" -- report "$work/fbad"
+check formation_empty_csv 0 'warning: .*fempty/formation.csv: empty; expected formation bench' -- report "$work/fempty"
+check formation_csv_strict 2 'error: --strict: 1 warning' -- report "$work/fempty" --strict --out "$work/fstrict.html"
+[ ! -e "$work/fstrict.html" ] || { echo "FAIL formation_csv_strict: wrote the report"; fails=$((fails + 1)); }
 # --png DIR: a clear error (exit 2, nothing written) when node, chromium or the export
 # script is missing; else valid, non-blank PNGs of the curves, the replay and the page.
 check_env() {  # check_env NAME WANT_STATUS STDERR_REGEX VAR=VALUE... -- ARGS...

@@ -1,6 +1,8 @@
 #include "counterswarm/io/replay.h"
 
+#include <cstdint>
 #include <fstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,6 +75,75 @@ TEST(Replay, ReaderRejectsBadInput) {
   bad["agents"][0].erase("kind");
   EXPECT_NE(ErrorOf(bad).find("kind"), std::string::npos);
   EXPECT_NE(ErrorOf(nlohmann::json::array()).find("object"), std::string::npos);
+}
+
+// 1.2's optional links: who heard whom, per frame and agent.
+ReplayWriter LinkedReplay() {
+  ReplayWriter w("formation", 1.0, 3, {{0, 0, "agent", 0.1}, {1, 0, "agent", 0.1},
+                                      {2, 0, "agent", 0.1}});
+  w.AddChannel("position", 3);
+  const std::vector<std::vector<std::vector<int32_t>>> heard = {{{}, {}, {}},
+                                                                {{1, 2}, {0}, {}}};
+  for (int f = 0; f < 2; ++f) {
+    w.BeginFrame(f);
+    const double p[9] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
+    w.Set("position", p);
+    w.SetLinks(heard[f]);
+  }
+  return w;
+}
+
+TEST(Replay, LinksRoundTripAsVersion12) {
+  testing::TempDir dir;
+  LinkedReplay().Save(dir.path() / "r.json");
+  const Replay r = LoadReplay(dir.path() / "r.json");
+  ASSERT_EQ(r.links.size(), 2u);
+  EXPECT_EQ(r.links[1][0], (std::vector<int32_t>{1, 2}));
+  EXPECT_EQ(r.links[1][1], (std::vector<int32_t>{0}));
+  EXPECT_TRUE(r.links[0][2].empty());
+  EXPECT_EQ(r.ToJson()["version"], "1.2");
+  // Without links: still written as 1.1, and read with no links.
+  const nlohmann::json plain = TwoAgentReplay().replay().ToJson();
+  EXPECT_EQ(plain["version"], "1.1");
+  EXPECT_FALSE(plain.contains("links"));
+  EXPECT_TRUE(ReplayFromJson(plain).links.empty());
+}
+
+TEST(Replay, LinksAreChecked) {
+  // Writer: one set per frame, from the first; one list per agent; indices of agents.
+  ReplayWriter w("formation", 1.0, 1, {{0, 0, "agent", 0.1}, {1, 0, "agent", 0.1}});
+  w.AddChannel("position", 3);
+  EXPECT_THROW(w.SetLinks({{}, {}}), Error);  // before BeginFrame
+  const double p[6] = {0, 0, 0, 1, 0, 0};
+  w.BeginFrame(0);
+  w.Set("position", p);
+  EXPECT_THROW(w.SetLinks({{1}}), Error);
+  EXPECT_THROW(w.SetLinks({{2}, {}}), Error);
+  EXPECT_THROW(w.SetLinks({{-1}, {}}), Error);
+  w.SetLinks({{1}, {0}});
+  EXPECT_THROW(w.SetLinks({{1}, {0}}), Error);  // twice in a frame
+  w.BeginFrame(1);
+  w.Set("position", p);
+  testing::TempDir dir;
+  EXPECT_THROW(w.Save(dir.path() / "r.json"), Error);  // frame 1 has none
+  // Reader: one entry per frame, one array per agent, agent indices.
+  const nlohmann::json good = LinkedReplay().replay().ToJson();
+  EXPECT_EQ(ErrorOf(good), "");
+  auto bad = good;
+  bad["links"].erase(1);
+  EXPECT_NE(ErrorOf(bad).find("'links' must be an array with one entry per frame (2)"),
+            std::string::npos);
+  bad = good;
+  bad["links"][1].erase(2);
+  EXPECT_NE(ErrorOf(bad).find("links frame 1 must hold one array of senders per agent (3)"),
+            std::string::npos);
+  bad = good;
+  bad["links"][1][0][1] = 3;
+  EXPECT_NE(ErrorOf(bad).find("links frame 1 agent 0: 3 is no agent index (0..2)"),
+            std::string::npos);
+  bad = good;
+  bad["links"][1][1] = 0;
+  EXPECT_NE(ErrorOf(bad).find("links frame 1 agent 1: expected an array"), std::string::npos);
 }
 
 TEST(Replay, LoadRejectsNonJson) {

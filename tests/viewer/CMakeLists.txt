@@ -1,5 +1,5 @@
 # The report viewer (viewer/, docs/report.md): its data layer under node's test runner,
-# the report verb's command line, and the report pages in headless chromium
+# `report --png` from an installed tree, and the report pages in headless chromium
 # (playwright-core from viewer/node_modules). Skipped, with a message, without node (the
 # viewer is not built then) or without chromium (scripts/install-deps installs both).
 if(NOT CS_HAVE_VIEWER)
@@ -10,16 +10,17 @@ set(here ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME viewer_data COMMAND ${CS_NODE} --test ${here}/data.test.mjs)
 set_tests_properties(viewer_data PROPERTIES ENVIRONMENT "CS_VIEWER_LIB=${CS_VIEWER_LIB}" TIMEOUT 60)
 
-# `counterswarm report` on the command line: bad input, exit status, atomic output.
-add_test(NAME report_cli COMMAND bash ${CMAKE_SOURCE_DIR}/tests/apps/report_cli_test.sh
-         $<TARGET_FILE:counterswarm> ${CMAKE_BINARY_DIR}/test-runs/report-cli)
-set_tests_properties(report_cli PROPERTIES TIMEOUT 240)  # --png runs headless chromium 3 times
-
 find_program(CS_CHROMIUM NAMES chromium chromium-browser)
 if(NOT CS_CHROMIUM)
   message(STATUS "tests/viewer: chromium not found; the browser tests are skipped")
   return()
 endif()
+# `report --png` from an installed tree (cmake --install into a temporary prefix).
+add_test(NAME report_png_install
+         COMMAND bash ${here}/install_png_test.sh ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR}
+                 ${CMAKE_INSTALL_BINDIR} ${CMAKE_INSTALL_DATADIR} ${here}/png_check.mjs)
+set_tests_properties(report_png_install PROPERTIES TIMEOUT 120
+                     ENVIRONMENT "CS_CHROMIUM=${CS_CHROMIUM}")
 if(TARGET cs_rl_ppo)
   set(torch 1)
 else()

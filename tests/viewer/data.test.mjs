@@ -185,3 +185,46 @@ test("yaw of a w-first quaternion", () => {
   const h = Math.PI / 4; // yaw 90 degrees
   assert.ok(Math.abs(d.yawOf(Math.cos(h), 0, 0, Math.sin(h)) - Math.PI / 2) < 1e-12);
 });
+
+test("formation bench CSV: one curve per model in increasing agents, nan kept, bad files named", () => {
+  const head = "model,agents,trials,converged,not_converged,rounds_mean,rounds_std,rounds_median,ols_residual_mean,ols_residual_std";
+  const csv = [head,
+    "disk:3,50,4,3,1,114,52,110,450,300",
+    "full,25,4,4,0,52.4,4.7,53,2.8e-05,9.7e-06",
+    "disk:3,25,4,0,4,nan,nan,nan,94,120",
+    "full,50,4,4,0,78,4.8,79,3.6e-05,1.4e-05", ""].join("\r\n");
+  const c = d.parseFormationCsv(csv, "fb/formation.csv");
+  assert.deepEqual(c.map((m) => m.model), ["disk:3", "full"]);
+  assert.deepEqual(c[0].agents, [25, 50]);
+  assert.ok(Number.isNaN(c[0].roundsMean[0]) && c[0].roundsMean[1] === 114);
+  assert.deepEqual(c[0].notConverged, [4, 1]);
+  assert.deepEqual(c[1].residualMean, [2.8e-5, 3.6e-5]);
+  assert.deepEqual(c[1].residualStd, [9.7e-6, 1.4e-5]);
+  assert.deepEqual(c[1].trials, [4, 4]);
+  const b = d.stdBand([10, 94], [2, 120]);
+  assert.deepEqual(b, { lo: [8, -26], hi: [12, 214] });
+  assert.throws(() => d.parseFormationCsv("", "f.csv"), /f\.csv is empty/);
+  assert.throws(() => d.parseFormationCsv("env_steps,team_reward\n1,2\n", "f.csv"), /f\.csv: no column model, agents, trials/);
+  assert.throws(() => d.parseFormationCsv(head + "\n", "f.csv"), /f\.csv: no data rows/);
+  assert.throws(() => d.parseFormationCsv(head + "\nfull,25,4\n", "f.csv"), /f\.csv line 2: 3 values, expected 10/);
+  assert.throws(() => d.parseFormationCsv(head + "\nfull,x,4,4,0,1,1,1,1,1\n", "f.csv"), /line 2: agents is "x"/);
+});
+
+test("replay links (1.2): packed counts and senders decode to who heard whom; bad ones are named", async () => {
+  // 2 agents, 3 frames: frame 1 agent 0 heard 1; frame 2 both heard each other.
+  const links = { counts: cppPack([0, 0, 1, 0, 1, 1], 2), senders: cppPack([1, 1, 0], 0) };
+  const r = await d.decodeReplayAsync(compressed({ links }));
+  assert.deepEqual([...d.heardBy(r, 1, 0)], [1]);
+  assert.deepEqual([...d.heardBy(r, 1, 1)], []);
+  assert.deepEqual([...d.heardBy(r, 2, 1)], [0]);
+  assert.deepEqual([...d.heardBy(r, 0, 0)], []);
+  assert.deepEqual([...d.heardBy(r, 5, 0)], [], "out of range: nothing");
+  assert.equal((await d.decodeReplayAsync(compressed())).links, undefined, "no links: none");
+  assert.deepEqual([...d.heardBy(await d.decodeReplayAsync(compressed()), 1, 0)], []);
+  const bad = (over) => d.decodeReplayAsync(compressed({ links: { ...links, ...over } }));
+  await assert.rejects(bad({ counts: cppPack([0, 0, 1, 0], 2) }), /r\.json: links\.counts has 4 values, expected count × agents = 3 × 2/);
+  await assert.rejects(bad({ senders: cppPack([1, 1], 0) }), /links\.senders has 2 values, expected the counts' sum 3/);
+  await assert.rejects(bad({ senders: cppPack([1, 2, 0], 0) }), /links\.senders: 2 is no agent index \(0\.\.1\)/);
+  await assert.rejects(bad({ counts: cppPack([0, 0, 1.5, 0, 1, 0.5], 2) }), /links\.counts: 1\.5 at frame 1, agent 0 is not a count/);
+  await assert.rejects(bad({ senders: "QUJDREVG" }), /links\.senders: cannot inflate/);
+});

@@ -4,7 +4,7 @@
 // built, synthetic metrics for the compare view), writes their reports and checks each
 // page: no console errors, canvas not blank (pixel statistics), the scrub bar moves the
 // frame, drawn agents sit at the replay's numbers for that frame, series counts and axis
-// ranges of the plots, one series per run in the compare view, and clear messages for bad
+// ranges of the plots (learning curves, formation bench's comparison plots), one series per run in the compare view, and clear messages for bad
 // input. Screenshots land in $CS_ARTIFACTS. Run by ctest (viewer_browser).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -108,6 +108,8 @@ before(async () => {
   mkdirSync(ART, { recursive: true });
   cs("fly", "--drones", "3", "--out", dir("fly"));
   cs("formation", "run", "--out", dir("formation"));
+  cs("formation", "run", "--links", "--agents", "12", "--model", "disk:3", "--set", "update_order=synchronous", "--out", dir("formation-links"));
+  cs("formation", "bench", "--models", "full,disk:3,pister_hack", "--agents", "5,10,40", "--trials", "4", "--set", "max_rounds=100", "--out", dir("formation-bench"));
   cs("perimeter", "baselines", "--episodes", "1", "--baselines", "greedy,random", "--replay", join(dir("perimeter"), "replays"));
   try { cs("dogfight", "play", "scripted", "random", "--episodes", "1", "--out", dir("dogfight")); } catch { /* needs the rl module */ }
   if (TORCH) cs("perimeter", "train", "--embedding", "mean", "--steps", "16384", "--out", dir("train"));
@@ -280,6 +282,138 @@ test("log x axis: on by default when x spans more than three decades, toggled by
   const o = await open(join(z, "report.html"));
   assert.equal(await o.page.locator(".cs-logx").count(), 0);
   assert.equal(await o.page.evaluate(() => window.__cs.charts[0].info.logX), false);
+  await o.page.close();
+});
+
+test("formation links: the replay records who heard whom; clicking an agent draws its links", async () => {
+  // The replay file: frame t holds what each agent heard in round t. Synchronous disk:3
+  // without latency: exactly the agents within 3 of it at the start of the round.
+  const d = dir("formation-links");
+  const replay = JSON.parse(readFileSync(join(d, "replays", "formation.json"), "utf8"));
+  const n = replay.agents.length, count = replay.frames.count, P = replay.frames.position;
+  assert.equal(replay.version, "1.2");
+  assert.equal(replay.links.length, count);
+  assert.ok(replay.links[0].every((h) => h.length === 0), "the spawn frame hears nothing");
+  let total = 0, pairs = 0;
+  for (let f = 1; f < count; f++) {
+    const ev = replay.events[f].find((e) => e.type === "links");
+    assert.equal(replay.links[f].reduce((a, h) => a + h.length, 0), ev.count, `frame ${f}: links vs the links event`);
+    for (let i = 0; i < n; i++) {
+      const dist = (j) => Math.hypot(P[f - 1][3 * j] - P[f - 1][3 * i], P[f - 1][3 * j + 1] - P[f - 1][3 * i + 1]);
+      const want = [...Array(n).keys()].filter((j) => j !== i && dist(j) <= 3);
+      const got = replay.links[f][i];
+      const edge = [...Array(n).keys()].some((j) => Math.abs(dist(j) - 3) < 1e-4); // float32 rounding
+      if (!edge) { assert.deepEqual(got, want, `frame ${f} agent ${i}`); pairs++; }
+      total += got.length;
+    }
+  }
+  assert.ok(pairs > n && total > 0 && total < (count - 1) * n * (n - 1), `checked ${pairs} agents, ${total} links`);
+
+  report([d]);
+  const { page, errors } = await open(join(d, "report.html"));
+  assert.deepEqual(errors, []);
+  const f = 1;
+  await scrubTo(page, 0, f);
+  // The agent that heard the most in round 1, and pixels along each of its links.
+  const a = [...Array(n).keys()].sort((x, y) => replay.links[f][y].length - replay.links[f][x].length)[0];
+  const heard = replay.links[f][a];
+  assert.ok(heard.length >= 2, `agent ${a} heard ${heard.length}`);
+  const orange = [255, 127, 14];
+  const screens = await page.evaluate((n) => [...Array(n).keys()].map((i) => window.__cs.players[0].agentScreen(i)), n);
+  const nearest = async (j) => {  // the most orange pixel on the segment a -> j, away from agents
+    let best = Infinity;
+    for (let t = 0.15; t <= 0.85; t += 0.05) {
+      const x = screens[a][0] + t * (screens[j][0] - screens[a][0]), y = screens[a][1] + t * (screens[j][1] - screens[a][1]);
+      if (screens.some((s, k) => Math.hypot(s[0] - x, s[1] - y) < (k === a ? 13 : 6))) continue;
+      const px = await pixel(page, 0, x, y);
+      best = Math.min(best, Math.hypot(...px.map((v, k) => v - orange[k])));
+    }
+    return best;
+  };
+  for (const j of heard) assert.ok(await nearest(j) > 80, `a link ${a} -> ${j} is drawn before any agent is selected`);
+  const canvas = page.locator(".cs-player canvas.cs-canvas").first();
+  await canvas.click({ position: { x: screens[a][0], y: screens[a][1] } }); // canvas px = CSS px (dpr 1)
+  assert.equal(await page.evaluate(() => window.__cs.players[0].opts.selected), a, "the click selects the agent");
+  let drawn = 0;
+  for (const j of heard) {
+    const dist = await nearest(j);
+    if (dist === Infinity) continue; // the whole segment sits under other agents
+    assert.ok(dist < 40, `link ${a} -> ${j} not drawn (nearest colour ${dist.toFixed(0)} from orange)`);
+    drawn++;
+  }
+  assert.ok(drawn >= 2, `only ${drawn} links checked`);
+  assert.match(await page.locator(".cs-caption").first().textContent(), new RegExp(`agent ${a} heard ${heard.length}$`));
+  await page.locator(".cs-player").first().screenshot({ path: join(ART, "formation-links.png") });
+  // A click away from every agent clears the selection and its links.
+  await canvas.click({ position: { x: 2, y: 2 } });
+  assert.equal(await page.evaluate(() => window.__cs.players[0].opts.selected), -1);
+  for (const j of heard) assert.ok(await nearest(j) > 80, `link ${a} -> ${j} still drawn`);
+  await page.close();
+  // A replay without links says so for a selected agent.
+  report([dir("formation")]);
+  const o = await open(join(dir("formation"), "report.html"));
+  await o.page.evaluate(() => window.__cs.players[0].select(0));
+  assert.match(await o.page.locator(".cs-caption").first().textContent(), /agent 0: no links recorded \(formation run --links/);
+  await o.page.close();
+});
+
+test("formation bench: rounds and OLS residual vs agents, one series per model, mean ± std bands", async () => {
+  const d = dir("formation-bench");
+  report([d]);
+  const { page, errors } = await open(join(d, "report.html"), "formation-bench.png");
+  assert.deepEqual(errors, []);
+  assert.equal(await page.evaluate(() => window.__cs.errors.length), 0);
+  // The CSV, read here independently of the viewer.
+  const [head, ...lines] = readFileSync(join(d, "formation.csv"), "utf8").trim().split("\n");
+  const cols = head.split(",");
+  const rows = lines.map((l) => Object.fromEntries(l.split(",").map((v, i) => [cols[i], i === 0 ? v : Number(v)])));
+  const models = [...new Set(rows.map((r) => r.model))];
+  assert.deepEqual(models, ["full", "disk:3", "pister_hack"]);
+  const range = (f) => { const v = rows.flatMap(f).filter(Number.isFinite); return [Math.min(...v), Math.max(...v)]; };
+  const state = () => page.evaluate(() => window.__cs.charts.map((c) => ({ ...c.info, distrX: c.plot.scales.x.distr, distrY: c.plot.scales.y.distr, y0: c.plot.scales.y.min, y1: c.plot.scales.y.max, bands: c.plot.bands.length })));
+  let charts = await state();
+  assert.deepEqual(charts.map((c) => c.title), ["rounds_mean", "ols_residual_mean"]);
+  for (const c of charts) {
+    assert.equal(c.series, models.length, `${c.title}: one series per model`);
+    assert.deepEqual(c.labels, models.map((m) => `${m} mean ± std`));
+    assert.equal(c.bands, models.length, `${c.title}: one band per model`);
+    assert.deepEqual(c.x, [5, 40]);
+    assert.ok(c.y0 <= c.y[0] && c.y1 >= c.y[1], `${c.title}: axis ${c.y0}..${c.y1} does not hold the data ${c.y}`);
+  }
+  // Rounds: linear, the band is mean ± std of the CSV.
+  assert.equal(charts[0].logY, false);
+  assert.deepEqual(charts[0].y, range((r) => [r.rounds_mean - r.rounds_std, r.rounds_mean + r.rounds_std]));
+  // The residual spans decades: log y by default; its top is the largest mean + std.
+  assert.equal(await page.locator(".cs-formation-logy").isChecked(), true);
+  assert.equal(charts[1].logY, true);
+  assert.equal(charts[1].distrY, 3);
+  const res = range((r) => [r.ols_residual_mean - r.ols_residual_std, r.ols_residual_mean + r.ols_residual_std]);
+  assert.equal(charts[1].y[1], res[1]);
+  assert.ok(charts[1].y[0] > 0, "log y: no value at or below 0");
+  assert.ok(charts[1].y1 / charts[1].y0 >= 1e4, `residual axis spans ${charts[1].y0}..${charts[1].y1}`);
+  // Log x (5 .. 40 agents: offered, off) and linear y on request.
+  assert.equal(await page.locator(".cs-formation-logx").isChecked(), false);
+  assert.ok(charts.every((c) => c.distrX === 1));
+  await page.locator(".cs-formation-logx").check();
+  await page.locator(".cs-formation-logy").uncheck();
+  charts = await state();
+  assert.ok(charts.every((c) => c.logX && c.distrX === 3), "log x on both charts");
+  assert.equal(charts[1].logY, false);
+  assert.deepEqual(charts[1].y, res);
+  assert.equal(await page.locator(".cs-formation .cs-chart canvas").count(), 2);
+  await page.locator(".cs-formation").screenshot({ path: join(ART, "formation-bench-plots.png") });
+  await page.close();
+
+  // A formation.csv that is not formation bench's: a CLI warning and the message in the page.
+  const bad = dir("formation-bench-bad");
+  cpSync(d, bad, { recursive: true });
+  writeFileSync(join(bad, "formation.csv"), "model,agents\nfull,25\n");
+  const r = report([bad]);
+  assert.match(r.stderr, /warning: .*formation\.csv: no column 'trials'/);
+  const o = await open(join(bad, "report.html"));
+  assert.deepEqual(o.errors, []);
+  assert.match(await o.page.locator(".cs-run").first().textContent(), /formation\.csv: no column 'trials'/);
+  assert.equal(await o.page.evaluate(() => window.__cs.charts.length), 0);
   await o.page.close();
 });
 

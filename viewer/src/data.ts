@@ -31,6 +31,8 @@ export interface PackedReplay {
   encoding?: string;
   frames?: Record<string, string>;
   events?: unknown[][];
+  /** Replay 1.2's who-heard-whom, packed as the frames are (report.cc's PackReplay). */
+  links?: { counts: string; senders: string };
 }
 export interface RunData {
   name: string;
@@ -45,6 +47,8 @@ export interface RunData {
   replays: PackedReplay[];
   replay_note?: string;
   warnings: string[];
+  /** `formation bench`'s formation.csv (report.cc checked its header), or why it is unusable. */
+  formation?: { file: string; csv?: string; error?: string } | null;
 }
 export interface ReportData {
   format: string;
@@ -78,6 +82,8 @@ export function checkReport(obj: unknown): ReportData {
 // ---------------------------------------------------------------- replays
 
 export interface Agent { id: number; team: number; kind: string; radius: number }
+/** Who heard whom: receiver i of frame f heard senders[offsets[f N + i] .. offsets[f N + i + 1]). */
+export interface Links { offsets: Int32Array; senders: Int32Array }
 export interface Channel { dim: number; data: Float32Array }
 export interface Replay {
   file: string;
@@ -92,6 +98,7 @@ export interface Replay {
   events: unknown[][];
   scene: Record<string, unknown>;
   outcome: Record<string, unknown>;
+  links?: Links;
 }
 
 /** "MAJOR.MINOR" -> MAJOR; throws on anything else. */
@@ -243,7 +250,45 @@ export async function decodeReplayAsync(p: PackedReplay): Promise<Replay> {
     }
     try { inflated.set(name, unshuffleXor(bytes, n * dim)); } catch (e) { return fail(`frames.${name}: ${(e as Error).message}`); }
   }
-  return decodeReplay(p, inflated);
+  const replay = decodeReplay(p, inflated);
+  if (p.links) {
+    const part = async (what: "counts" | "senders", stride: number) => {
+      if (typeof p.links![what] !== "string") return fail(`links.${what}: missing`);
+      try {
+        return unshuffleXor(await inflate(decodeBase64(p.links![what])), stride);
+      } catch (e) {
+        return fail(`links.${what}: cannot inflate (${(e as Error).message || String(e)}); the report may be corrupt: write it again`);
+      }
+    };
+    replay.links = linksFrom(await part("counts", n), await part("senders", 0), replay.count, n, fail);
+  }
+  return replay;
+}
+
+/** Checks decoded links (per frame and agent a count, then every sender) and indexes them. */
+export function linksFrom(counts: Float32Array, senders: Float32Array, count: number, n: number, fail: (what: string) => never): Links {
+  if (counts.length !== count * n) fail(`links.counts has ${counts.length} values, expected count × agents = ${count} × ${n}`);
+  const offsets = new Int32Array(counts.length + 1);
+  for (let k = 0; k < counts.length; k++) {
+    const c = counts[k];
+    if (!Number.isInteger(c) || c < 0) fail(`links.counts: ${c} at frame ${Math.floor(k / n)}, agent ${k % n} is not a count`);
+    offsets[k + 1] = offsets[k] + c;
+  }
+  if (offsets[counts.length] !== senders.length) fail(`links.senders has ${senders.length} values, expected the counts' sum ${offsets[counts.length]}`);
+  const out = new Int32Array(senders.length);
+  for (let k = 0; k < senders.length; k++) {
+    const j = senders[k];
+    if (!Number.isInteger(j) || j < 0 || j >= n) fail(`links.senders: ${j} is no agent index (0..${n - 1})`);
+    out[k] = j;
+  }
+  return { offsets, senders: out };
+}
+
+/** The agents whose messages `agent` heard in `frame` (empty without links). */
+export function heardBy(r: Replay, frame: number, agent: number): Int32Array {
+  const l = r.links, n = r.agents.length;
+  if (!l || frame < 0 || frame >= r.count || agent < 0 || agent >= n) return new Int32Array(0);
+  return l.senders.subarray(l.offsets[frame * n + agent], l.offsets[frame * n + agent + 1]);
 }
 
 /** Values of `channel` for `agent` at `frame` (a view, no copy); undefined if absent. */
@@ -288,6 +333,62 @@ export function parseCsv(text: string, file = "metrics.csv"): Table {
     rows.push(cells.map((c) => { const v = c.trim(); return v === "" ? NaN : Number(v); }));
   }
   return { columns, rows };
+}
+
+// ---------------------------------------------------------------- formation bench
+
+/** One radio model's rows of formation.csv (docs/formation.md), in increasing agents. */
+export interface FormationCurve {
+  model: string;
+  agents: number[];
+  trials: number[];
+  notConverged: number[];
+  roundsMean: number[]; // converged trials only (NaN when none converged)
+  roundsStd: number[];
+  residualMean: number[]; // global OLS residual, all trials
+  residualStd: number[];
+}
+
+/** The columns of formation.csv the comparison plots need. */
+export const FORMATION_COLUMNS = ["model", "agents", "trials", "not_converged", "rounds_mean", "rounds_std", "ols_residual_mean", "ols_residual_std"];
+
+/**
+ * `formation bench`'s formation.csv -> one curve per model (first-appearance order); throws
+ * DataError naming the file and line. Its `model` column is text, so parseCsv cannot read it.
+ */
+export function parseFormationCsv(text: string, file = "formation.csv"): FormationCurve[] {
+  const lines = text.split(/\r?\n/).filter((l) => l.trim() !== "");
+  if (lines.length === 0) throw new DataError(`${file} is empty: expected a header row (${FORMATION_COLUMNS.join(",")},...)`);
+  const header = lines[0].split(",").map((c) => c.trim());
+  const at = FORMATION_COLUMNS.map((c) => header.indexOf(c));
+  const missing = FORMATION_COLUMNS.filter((_, k) => at[k] < 0);
+  if (missing.length) throw new DataError(`${file}: no column ${missing.join(", ")} (is it formation bench's formation.csv?)`);
+  if (lines.length < 2) throw new DataError(`${file}: no data rows (expected one row per model and agent count)`);
+  const curves = new Map<string, FormationCurve>();
+  for (let i = 1; i < lines.length; i++) {
+    const cells = lines[i].split(",").map((c) => c.trim());
+    if (cells.length !== header.length) throw new DataError(`${file} line ${i + 1}: ${cells.length} values, expected ${header.length} (one per column)`);
+    const [model, ...nums] = at.map((k) => cells[k]);
+    const v = nums.map((c) => (c === "" ? NaN : Number(c)));
+    if (!(v[0] > 0)) throw new DataError(`${file} line ${i + 1}: agents is ${JSON.stringify(nums[0])}, expected a positive number`);
+    if (!curves.has(model)) curves.set(model, { model, agents: [], trials: [], notConverged: [], roundsMean: [], roundsStd: [], residualMean: [], residualStd: [] });
+    const c = curves.get(model)!;
+    c.agents.push(v[0]); c.trials.push(v[1]); c.notConverged.push(v[2]);
+    c.roundsMean.push(v[3]); c.roundsStd.push(v[4]); c.residualMean.push(v[5]); c.residualStd.push(v[6]);
+  }
+  for (const c of curves.values()) {
+    const order = c.agents.map((_, i) => i).sort((a, b) => c.agents[a] - c.agents[b]);
+    for (const k of ["agents", "trials", "notConverged", "roundsMean", "roundsStd", "residualMean", "residualStd"] as const) {
+      const col = c[k];
+      c[k] = order.map((i) => col[i]);
+    }
+  }
+  return [...curves.values()];
+}
+
+/** mean - std and mean + std, element-wise (a band of one standard deviation). */
+export function stdBand(mean: number[], std: number[]): { lo: number[]; hi: number[] } {
+  return { lo: mean.map((m, i) => m - std[i]), hi: mean.map((m, i) => m + std[i]) };
 }
 
 /** Column `name` of a table as numbers (undefined when absent). */

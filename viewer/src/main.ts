@@ -1,10 +1,12 @@
 // The report page: reads the JSON that `counterswarm report` inlined (#cs-report-data) and
-// builds the sections: run info, learning curves, evaluation, league, replays. Any part
-// that cannot be shown becomes a message naming what is wrong; the rest still renders.
+// builds the sections: run info, learning curves, formation benchmark, evaluation, league,
+// replays. Any part that cannot be shown becomes a message naming what is wrong; the rest
+// still renders.
 import uplotCss from "uplot/dist/uPlot.min.css?inline";
 import pageCss from "./style.css?inline";
 import { Chart, ChartSpec, SeriesSpec } from "./charts";
 import { DataError, MetricsFile, ReportData, RunData, Table, canLogX, checkReport, column, decodeReplayAsync, naturalCompare, parseCsv, seedGroup, wantsLogX } from "./data";
+import { formationSection } from "./formation_bench";
 import { leagueSection } from "./league";
 import { Player } from "./player";
 
@@ -290,6 +292,7 @@ function runSection(run: RunData, parent: HTMLElement, compare: boolean) {
     const label = (f: MetricsFile) => (run.kind === "league" ? f.name : run.name);
     guard("curves", () => curvesSection(loadMetrics(run.metrics, sec, label), sec, run.kind === "league" ? "Learning curves (one series per generation)" : "Learning curves"));
   }
+  guard("formation benchmark", () => { hooks.charts.push(...formationSection(run, sec)); });
   guard("evaluation", () => evalSection(run, sec));
   if (run.kind === "league") guard("league", () => leagueSection(run, sec));
   guard("replays", () => replaySection(run, sec));

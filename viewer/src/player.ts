@@ -1,5 +1,6 @@
 // The replay player: one canvas, the env's renderer (renderers/), and the controls
-// play/pause, speed, scrub bar, step, follow an agent, trails. Time advances with the
+// play/pause, speed, scrub bar, step, follow an agent, trails, click an agent to select it
+// (its radio links where the replay has them). Time advances with the
 // replay's `t`, so playback at 1× is real time whatever the frame spacing.
 import { Replay, valueAt } from "./data";
 import { DrawOptions, Renderer, View, rendererFor, toScreen } from "./renderers/index";
@@ -108,6 +109,10 @@ export class Player {
       this.draw();
     }, { passive: false });
     this.canvas.ondblclick = () => { this.view = { ...this.fit }; this.draw(); };
+    this.canvas.addEventListener("click", (ev) => {
+      const box = this.canvas.getBoundingClientRect();
+      this.select(this.agentAt((ev.clientX - box.left) * this.canvas.width / box.width, (ev.clientY - box.top) * this.canvas.height / box.height));
+    });
     this.setFrame(0);
   }
 
@@ -163,6 +168,19 @@ export class Player {
     this.draw();
   }
 
+  /** Selects agent i (-1: none): ringed, and its links drawn by renderers that have them. */
+  select(i: number) { this.opts.selected = i; this.draw(); }
+  /** The agent drawn nearest canvas px (x, y), within 12 px; -1 if none. */
+  agentAt(x: number, y: number): number {
+    let best = -1, bestD = 12;
+    for (let i = 0; i < this.replay.agents.length; i++) {
+      const s = this.agentScreen(i);
+      const d = s ? Math.hypot(s[0] - x, s[1] - y) : Infinity;
+      if (d <= bestD) { best = i; bestD = d; }
+    }
+    return best;
+  }
+
   /** World (x, y) -> canvas px under the current view (tests compare pixels with it). */
   worldToScreen(x: number, y: number): [number, number] { return toScreen(this.view, x, y); }
   /** Canvas px of agent i at the current frame. */
@@ -175,7 +193,7 @@ export class Player {
     if (this.replay.count === 0) return;
     if (this.mode === "3d" && this.view3d) {
       this.view3d.draw(this.frame, this.opts);
-      this.caption.textContent = this.renderer.caption(this.frame);
+      this.caption.textContent = this.renderer.caption(this.frame, this.opts);
       this.drawCount++;
       return;
     }
@@ -193,7 +211,7 @@ export class Player {
       const s = this.agentScreen(this.opts.selected);
       if (s) { ctx.strokeStyle = "#000"; ctx.lineWidth = 1.5; ctx.beginPath(); ctx.arc(s[0], s[1], 10, 0, 2 * Math.PI); ctx.stroke(); }
     }
-    this.caption.textContent = this.renderer.caption(this.frame);
+    this.caption.textContent = this.renderer.caption(this.frame, this.opts);
     this.drawCount++;
   }
 }

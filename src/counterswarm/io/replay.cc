@@ -18,8 +18,9 @@ json Replay::ToJson() const {
   }
   json frames_j = {{"count", t.size()}, {"t", t}};
   for (const auto& [name, data] : frames) frames_j[name] = data;
-  return {{"format", kReplayFormat},
-          {"version", fmt::format("{}.{}", kReplayMajorVersion, kReplayMinorVersion)},
+  json j = {{"format", kReplayFormat},
+          {"version", fmt::format("{}.{}", kReplayMajorVersion,
+                                  links.empty() ? 1 : kReplayMinorVersion)},
           {"env", env},
           {"dt", dt},
           {"seed", seed},
@@ -31,6 +32,8 @@ json Replay::ToJson() const {
           {"events", events},
           {"outcome", outcome},
           {"run", run}};
+  if (!links.empty()) j["links"] = links;
+  return j;
 }
 
 ReplayWriter::ReplayWriter(std::string env, double dt, uint64_t seed,
@@ -77,7 +80,26 @@ void ReplayWriter::AddEvent(json event) {
   replay_.events.back().push_back(std::move(event));
 }
 
+void ReplayWriter::SetLinks(std::vector<std::vector<int32_t>> heard) {
+  ThrowUnless(!replay_.t.empty(), "replay links set before BeginFrame");
+  ThrowUnless(replay_.links.size() + 1 == replay_.t.size(),
+              "replay links of frame {}: every frame from the first needs its links, once",
+              replay_.t.size() - 1);
+  const size_t n = replay_.agents.size();
+  ThrowUnless(heard.size() == n, "replay links: {} agents' senders, expected {}", heard.size(), n);
+  for (const auto& senders : heard) {
+    for (int32_t j : senders) {
+      ThrowUnless(j >= 0 && static_cast<size_t>(j) < n, "replay links: sender {} is no agent "
+                  "(0..{})", j, n - 1);
+    }
+  }
+  replay_.links.push_back(std::move(heard));
+}
+
 void ReplayWriter::Save(const std::filesystem::path& path) const {
+  ThrowUnless(replay_.links.empty() || replay_.links.size() == replay_.t.size(),
+              "replay links recorded for {} of {} frames", replay_.links.size(),
+              replay_.t.size());
   for (const auto& [name, frames] : replay_.frames) {
     ThrowUnless(frames.size() == replay_.t.size(), "replay channel '{}' has {} frames, expected {}",
                 name, frames.size(), replay_.t.size());
@@ -155,6 +177,29 @@ Replay ReplayFromJson(const json& j) {
     }
   } else {
     r.events.assign(static_cast<size_t>(count), json::array());
+  }
+  if (j.contains("links")) {  // 1.2: per frame, per agent, the senders it heard
+    const json& links = j.at("links");
+    ThrowUnless(links.is_array() && static_cast<int64_t>(links.size()) == count,
+                "replay: 'links' must be an array with one entry per frame ({})", count);
+    const size_t n = r.agents.size();
+    for (size_t f = 0; f < links.size(); ++f) {
+      ThrowUnless(links[f].is_array() && links[f].size() == n,
+                  "replay: links frame {} must hold one array of senders per agent ({})", f, n);
+      auto& frame = r.links.emplace_back();
+      for (size_t i = 0; i < n; ++i) {
+        ThrowUnless(links[f][i].is_array(), "replay: links frame {} agent {}: expected an array "
+                    "of agent indices", f, i);
+        auto& senders = frame.emplace_back();
+        for (const json& s : links[f][i]) {
+          ThrowUnless(s.is_number_integer() && s.get<int64_t>() >= 0 &&
+                          s.get<int64_t>() < static_cast<int64_t>(n),
+                      "replay: links frame {} agent {}: {} is no agent index (0..{})", f, i,
+                      s.dump(), n - 1);
+          senders.push_back(s.get<int32_t>());
+        }
+      }
+    }
   }
   r.outcome = j.value("outcome", json::object());
   r.run = j.value("run", json::object());

@@ -8,6 +8,7 @@
 //     "frames": { "count": F, "t": [F times],
 //                 "position": [[N*3 numbers of frame 0], [frame 1], ...], ... },
 //     "events": [[events of frame 0], ...],     // each event an object with "type"
+//     "links": [[[senders agent 0 heard in frame 0], [agent 1's], ...], ...],  // (1.2) optional
 //     "outcome": {...},
 //     "run": {"wall_time_s": ..., ...} }        // run-dependent: not part of determinism
 //
@@ -31,7 +32,9 @@ namespace counterswarm::io {
 
 inline constexpr const char* kReplayFormat = "counterswarm-replay";
 inline constexpr int kReplayMajorVersion = 1;
-inline constexpr int kReplayMinorVersion = 1;  // 1.1: "run"
+// 1.1: "run"; 1.2: optional "links". A replay without links is written as 1.1 (nothing in
+// it needs 1.2, and existing files and tests stay byte for byte the same).
+inline constexpr int kReplayMinorVersion = 2;
 
 /// One agent of a replay.
 struct ReplayAgent {
@@ -53,6 +56,9 @@ struct Replay {
   std::vector<double> t;                                    // (frames)
   std::map<std::string, std::vector<std::vector<double>>> frames;  // name -> frame -> flat
   std::vector<nlohmann::json> events;                       // (frames) arrays of events
+  // Who heard whom: links[frame][agent] = the agent indices whose messages it received in
+  // that frame (radio envs that record them); empty when the replay has none.
+  std::vector<std::vector<std::vector<int32_t>>> links;
   nlohmann::json outcome = nlohmann::json::object();
   // Run-dependent values (wall time, real-time factor): outside the deterministic part.
   nlohmann::json run = nlohmann::json::object();
@@ -75,6 +81,9 @@ class ReplayWriter {
   void Set(const std::string& name, std::span<const double> values);
   /// Adds an event (an object with at least "type") to the current frame.
   void AddEvent(nlohmann::json event);
+  /// Sets the current frame's links: per agent, the agent indices it heard. Either every
+  /// frame has links (set once each, from the first) or none.
+  void SetLinks(std::vector<std::vector<int32_t>> heard);
   void SetOutcome(nlohmann::json outcome) { replay_.outcome = std::move(outcome); }
   void SetRun(nlohmann::json run) { replay_.run = std::move(run); }
   /// Checks completeness and writes the replay atomically.

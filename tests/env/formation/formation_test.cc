@@ -1,10 +1,13 @@
 #include "counterswarm/env/formation/formation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "counterswarm/comms/radio_model.h"
 #include "counterswarm/common/config.h"
 #include "support/error_of.h"
 
@@ -187,6 +190,90 @@ TEST(Formation, BandwidthCapLimitsMessages) {
   FormationSim sim(c, 2);
   const auto info = sim.Round();
   EXPECT_EQ(info.links, 50 * 4);
+}
+
+// RecordLinks keeps, per round, exactly the senders the radio delivered to each agent: the
+// test replays the radio from the outside with the sim's seed (radio draws from
+// Rng(seed, 1)) and the positions before and after each round, and compares.
+std::vector<std::vector<int32_t>> Heard(const FormationSim& sim) {
+  std::vector<std::vector<int32_t>> out;
+  for (int i = 0; i < sim.config().agents; ++i) {
+    const auto h = sim.heard(i);
+    out.emplace_back(h.begin(), h.end());
+  }
+  return out;
+}
+
+TEST(Formation, RecordedLinksAreTheRadiosDeliveriesSequential) {
+  // Sequential, no latency: agent i's senders are drawn when it acts, from the positions
+  // then (agents before it already moved), with the round's key.
+  for (const char* radio : {"disk:3", "pister_hack", "full"}) {
+    const FormationConfig c = Config(30, radio);
+    FormationSim sim(c, 5);
+    sim.RecordLinks(true);
+    const auto model = comms::MakeRadioModel(c.radio);
+    Rng rng(5, 1);
+    comms::LinkScratch scratch;
+    int64_t some = 0, missing = 0;
+    for (int round = 0; round < 8; ++round) {
+      const std::vector<Vec2> before(sim.positions().begin(), sim.positions().end());
+      const auto info = sim.Round();
+      const std::vector<Vec2> after(sim.positions().begin(), sim.positions().end());
+      const uint64_t key = rng.NextU64();
+      const auto heard = Heard(sim);
+      int64_t total = 0;
+      for (int i = 0; i < c.agents; ++i) {
+        std::vector<Vec2> at(before);
+        std::copy(after.begin(), after.begin() + i, at.begin());
+        std::vector<int32_t> want;
+        model->Incoming(at, i, key, &scratch, &want);
+        EXPECT_EQ(heard[i], want) << radio << " round " << round + 1 << " agent " << i;
+        total += static_cast<int64_t>(heard[i].size());
+        some += !heard[i].empty();
+        missing += static_cast<int64_t>(heard[i].size()) < c.agents - 1;
+      }
+      EXPECT_EQ(total, info.links) << radio;
+    }
+    EXPECT_GT(some, 0) << radio;
+    if (std::string(radio) != "full") {
+      EXPECT_GT(missing, 0) << radio << ": nothing was lost";
+    }
+  }
+}
+
+TEST(Formation, RecordedLinksAreTheRadiosDeliveriesWithLatency) {
+  // Synchronous with one round of latency: the links a RadioChannel stepped on the
+  // start-of-round positions delivers.
+  FormationConfig c = Config(30, "pister_hack", "synchronous");
+  c.radio.latency_rounds = 1;
+  FormationSim sim(c, 9);
+  sim.RecordLinks(true);
+  comms::RadioChannel channel(c.radio);
+  Rng rng(9, 1);
+  for (int round = 0; round < 6; ++round) {
+    const std::vector<Vec2> before(sim.positions().begin(), sim.positions().end());
+    const auto info = sim.Round();
+    const comms::LinkSet& links = channel.Step(before, rng);
+    const auto heard = Heard(sim);
+    for (int i = 0; i < c.agents; ++i) {
+      const auto s = links.senders(i);
+      EXPECT_EQ(heard[i], std::vector<int32_t>(s.begin(), s.end())) << round + 1 << " " << i;
+    }
+    EXPECT_EQ(info.links, links.num_links());
+    if (round == 0) {
+      EXPECT_EQ(info.links, 0);  // nothing arrives before the latency
+    }
+  }
+}
+
+TEST(Formation, RecordingLinksChangesNothingElse) {
+  FormationSim a(Config(40, "disk:10"), 3), b(Config(40, "disk:10"), 3);
+  b.RecordLinks(true);
+  const auto ra = a.Run(), rb = b.Run();
+  EXPECT_EQ(ra.rounds, rb.rounds);
+  EXPECT_EQ(ra.ols_residual, rb.ols_residual);
+  EXPECT_EQ(ra.links, rb.links);
+  EXPECT_TRUE(a.heard(0).empty());  // off by default
 }
 
 TEST(Formation, BadInput) {

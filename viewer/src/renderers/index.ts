@@ -28,8 +28,8 @@ export interface Renderer {
   extent(): [number, number, number, number];
   /** Draws frame `frame` onto the 2D context. */
   draw(ctx: CanvasRenderingContext2D, view: View, frame: number, opts: DrawOptions): void;
-  /** One line of text describing the frame (events, health, ...). */
-  caption(frame: number): string;
+  /** One line of text describing the frame (events, health, the selected agent, ...). */
+  caption(frame: number, opts?: DrawOptions): string;
 }
 export type RendererFactory = (replay: Replay) => Renderer;
 

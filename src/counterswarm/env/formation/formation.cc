@@ -86,12 +86,21 @@ RoundInfo FormationSim::Round() {
     info.max_step = std::max(info.max_step, step);
     if (step > moved_eps) ++info.moved;
   };
+  heard_.clear();
+  heard_offsets_.clear();
+  if (record_links_) heard_offsets_.push_back(0);
+  auto record = [&](std::span<const int32_t> senders) {  // receivers in index order
+    if (!record_links_) return;
+    heard_.insert(heard_.end(), senders.begin(), senders.end());
+    heard_offsets_.push_back(static_cast<int64_t>(heard_.size()));
+  };
   if (sequential_ && L == 0) {
     // Agents act in index order on live positions; links drawn as each acts.
     const uint64_t key = radio_rng_.NextU64();
     for (int i = 0; i < n; ++i) {
       model_->Incoming(p_, i, key, &scratch_, &senders_);
       info.links += static_cast<int64_t>(senders_.size());
+      record(senders_);
       Vec2 out;
       count(Act(i, senders_, p_, &out));
       p_[i] = out;
@@ -102,6 +111,7 @@ RoundInfo FormationSim::Round() {
     std::copy(p_.begin(), p_.end(), now.begin());
     const comms::LinkSet& links = channel_->Step(now, radio_rng_);
     info.links = links.num_links();
+    for (int i = 0; i < n; ++i) record(links.senders(i));
     const auto& payload = history_[(round_ - 1 + (L + 1) - L) % (L + 1)];  // round - L
     if (sequential_) {
       for (int i = 0; i < n; ++i) {

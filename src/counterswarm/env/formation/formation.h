@@ -119,6 +119,16 @@ class FormationSim {
   int rounds_played() const { return round_; }
   /// Spawn radius, units.
   double spawn_radius() const { return spawn_radius_; }
+  /// Keep who heard whom in each round (for replays; off by default, as it stores
+  /// N x in-degree indices per round): after Round(), heard(i) is the senders agent i
+  /// received that round, ascending (with latency: delivered this round, sent L rounds ago).
+  void RecordLinks(bool on) { record_links_ = on; }
+  /// Senders agent i heard in the last round (empty unless RecordLinks(true)).
+  std::span<const int32_t> heard(int i) const {
+    if (heard_offsets_.empty()) return {};
+    return std::span<const int32_t>(heard_).subspan(heard_offsets_[i],
+                                                    heard_offsets_[i + 1] - heard_offsets_[i]);
+  }
 
  private:
   // Step of agent i from its own position `self` and the heard senders with positions
@@ -139,6 +149,9 @@ class FormationSim {
   std::vector<std::vector<Vec2>> history_;  // (L + 1) x N start-of-round positions
   comms::LinkScratch scratch_;
   std::vector<int32_t> senders_;
+  bool record_links_ = false;
+  std::vector<int32_t> heard_;          // last round's senders, receiver-major
+  std::vector<int64_t> heard_offsets_;  // (N + 1) receiver i's span in heard_
 };
 
 }  // namespace counterswarm::env::formation
