@@ -10,7 +10,8 @@
 // and the learner's side: Dogfight/sac_update/h<H> is one fused SAC gradient step
 // (fused::SacLearner::Update: critic target, critic, actor, α, Polyak) at the arena's sizes
 // (16 observations, 4 actions, 2 × H hidden, batch 256; H = 64 as in the presets, 256 as in
-// SB3), one thread: counter updates/s (`counterswarm bench sac` compares it with libtorch).
+// SB3), on t1 or t2 learner threads (sac.learner_threads): counter updates/s
+// (`counterswarm bench sac` compares it with libtorch).
 // Thread count is part of the name (t1 = one core: rates over the thread's CPU time; t2:
 // rates over wall-clock time). Issue 11's goal: >= 200 000 env steps/s per core.
 #include <cmath>
@@ -105,13 +106,14 @@ void BM_DogfightBatch(benchmark::State& state, int envs, int threads, bool rando
 }
 
 // One fused SAC update on a fixed random batch (the data do not change the cost).
-void BM_DogfightSacUpdate(benchmark::State& state, int hidden) {
+void BM_DogfightSacUpdate(benchmark::State& state, int hidden, int threads) {
   constexpr int64_t kBatch = 256;
   fused::SacConfig c;
   c.obs_dim = 2 * env::dogfight::kDroneObsDim;
   c.act_dim = env::dogfight::kDogfightActionDim;
   c.hidden = hidden;
   c.hidden_layers = 2;
+  c.threads = threads;
   fused::SacLearner sac(c);
   sac.InitParams(2);
   Rng rng(3);
@@ -156,9 +158,13 @@ void Register() {
     if (c.threads > 1) b->UseRealTime();
   }
   for (int hidden : {64, 256}) {
-    const std::string name = "Dogfight/sac_update/h" + std::to_string(hidden);
-    benchmark::RegisterBenchmark(name.c_str(), BM_DogfightSacUpdate, hidden)
-        ->Unit(benchmark::kMicrosecond);
+    for (int threads : {1, 2}) {
+      const std::string name = "Dogfight/sac_update/h" + std::to_string(hidden) + "/t" +
+                               std::to_string(threads);
+      benchmark::RegisterBenchmark(name.c_str(), BM_DogfightSacUpdate, hidden, threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
   }
 }
 

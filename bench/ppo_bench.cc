@@ -9,7 +9,8 @@
 //     update_samples_per_s and, for fused, update_gflops_per_s (the FLOPs the update
 //     computes, FusedLearner::update_flops, per second of update) and peak_gflops_per_s
 //     (this core's measured FMA peak, BM context), whose ratio says how close to the
-//     arithmetic limit the update runs.
+//     arithmetic limit the update runs; peak_gflops_per_s_two_threads is the same loop on
+//     two threads at once (≈ one core's on SMT siblings, ≈ twice on two physical cores).
 // OpenBLAS's core type is reported in the context (OPENBLAS_CORETYPE).
 #if defined(COUNTERSWARM_HAVE_TORCH) && __has_include("counterswarm/rl/ppo/perimeter_ppo.h")
 
@@ -17,11 +18,14 @@
 #include <chrono>
 #include <cstdlib>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
 #include "bench_registry.h"
+#include "fma_peak.h"
 #include "counterswarm/fused/kernels.h"
 #include "counterswarm/rl/ppo/perimeter_ppo.h"
 
@@ -39,57 +43,29 @@ rl::ppo::TrainConfig BenchConfig(const std::string& embedding, const std::string
   return c;
 }
 
-// Single-precision FMA peak of one core with the fused kernels' widest instruction set:
-// independent accumulators held in named registers (an array would be spilled to the
-// stack between iterations and measure store forwarding instead), enough of them to cover
-// the FMA latency on every pipe.
-#define CS_FMA(x) x = x * m + c;
-[[gnu::target("avx512f,avx512vl,fma")]] double PeakAvx512(int64_t iters) {
-  using V = float __attribute__((vector_size(64)));
-  V a0 = V{} + 1, a1 = a0 + 1, a2 = a0 + 2, a3 = a0 + 3, a4 = a0 + 4, a5 = a0 + 5, a6 = a0 + 6,
-    a7 = a0 + 7, a8 = a0 + 8, a9 = a0 + 9, a10 = a0 + 10, a11 = a0 + 11, a12 = a0 + 12,
-    a13 = a0 + 13, a14 = a0 + 14, a15 = a0 + 15;
-  const V m = V{} + 0.999999f, c = V{} + 1e-7f;
-  for (int64_t k = 0; k < iters; ++k) {
-    CS_FMA(a0) CS_FMA(a1) CS_FMA(a2) CS_FMA(a3) CS_FMA(a4) CS_FMA(a5) CS_FMA(a6) CS_FMA(a7)
-    CS_FMA(a8) CS_FMA(a9) CS_FMA(a10) CS_FMA(a11) CS_FMA(a12) CS_FMA(a13) CS_FMA(a14) CS_FMA(a15)
-    asm volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5), "+v"(a6),
-                 "+v"(a7));
-    asm volatile("" : "+v"(a8), "+v"(a9), "+v"(a10), "+v"(a11), "+v"(a12), "+v"(a13),
-                 "+v"(a14), "+v"(a15));
-  }
-  const V s = a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7 + a8 + a9 + a10 + a11 + a12 + a13 + a14 + a15;
-  return s[0];
-}
-[[gnu::target("avx2,fma")]] double PeakAvx2(int64_t iters) {
-  using V = float __attribute__((vector_size(32)));
-  V a0 = V{} + 1, a1 = a0 + 1, a2 = a0 + 2, a3 = a0 + 3, a4 = a0 + 4, a5 = a0 + 5, a6 = a0 + 6,
-    a7 = a0 + 7, a8 = a0 + 8, a9 = a0 + 9, a10 = a0 + 10, a11 = a0 + 11;
-  const V m = V{} + 0.999999f, c = V{} + 1e-7f;
-  for (int64_t k = 0; k < iters; ++k) {
-    CS_FMA(a0) CS_FMA(a1) CS_FMA(a2) CS_FMA(a3) CS_FMA(a4) CS_FMA(a5) CS_FMA(a6) CS_FMA(a7)
-    CS_FMA(a8) CS_FMA(a9) CS_FMA(a10) CS_FMA(a11)
-    asm volatile("" : "+x"(a0), "+x"(a1), "+x"(a2), "+x"(a3), "+x"(a4), "+x"(a5));
-    asm volatile("" : "+x"(a6), "+x"(a7), "+x"(a8), "+x"(a9), "+x"(a10), "+x"(a11));
-  }
-  const V s = a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7 + a8 + a9 + a10 + a11;
-  return s[0];
-}
-#undef CS_FMA
-
-double MeasurePeakGflops() {
+// The FMA peak of `threads` threads running the loop at once (GFLOP/s summed over them).
+// With 2 threads this tells two physical cores (≈ 2× one) from two SMT siblings of one core
+// (≈ 1×: they share its vector units), which bounds what a second learner thread can give
+// FMA-bound code (docs/performance.md, "The two vCPUs").
+double MeasurePeakGflops(int threads) {
   const auto isa = fused::ActiveIsa();
   if (isa == fused::Isa::kBaseline) return 0;
   const int lanes = isa == fused::Isa::kAvx512 ? 16 : 8;
-  const int chains = isa == fused::Isa::kAvx512 ? 16 : 12;
+  const int chains = isa == fused::Isa::kAvx512 ? kPeakChainsAvx512 : kPeakChainsAvx2;
   const int64_t iters = 20'000'000;
+  auto loop = [&] {
+    const double sink = isa == fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
+    benchmark::DoNotOptimize(sink);
+  };
   double best = 0;
   for (int round = 0; round < 3; ++round) {  // the best of three: the first one warms up
     const auto t0 = std::chrono::steady_clock::now();
-    const double sink = isa == fused::Isa::kAvx512 ? PeakAvx512(iters) : PeakAvx2(iters);
+    std::vector<std::thread> others;
+    for (int t = 1; t < threads; ++t) others.emplace_back(loop);
+    loop();
+    for (auto& t : others) t.join();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    benchmark::DoNotOptimize(sink);
-    best = std::max(best, 2.0 * lanes * chains * static_cast<double>(iters) / s / 1e9);
+    best = std::max(best, 2.0 * lanes * chains * static_cast<double>(iters) * threads / s / 1e9);
   }
   return best;
 }
@@ -99,7 +75,9 @@ void AddContext() {
   benchmark::AddCustomContext("OPENBLAS_CORETYPE", core ? core : "(unset)");
   benchmark::AddCustomContext("fused_isa", fused::IsaName(fused::ActiveIsa()));
   benchmark::AddCustomContext("peak_gflops_per_s_one_core",
-                              fmt::format("{:.1f}", MeasurePeakGflops()));
+                              fmt::format("{:.1f}", MeasurePeakGflops(1)));
+  benchmark::AddCustomContext("peak_gflops_per_s_two_threads",
+                              fmt::format("{:.1f}", MeasurePeakGflops(2)));
 }
 
 void BM_PpoIteration(benchmark::State& state, std::string embedding, std::string backend,

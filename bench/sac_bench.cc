@@ -1,10 +1,11 @@
 // `counterswarm bench sac`: one Soft Actor-Critic gradient step at the 1-vs-1 dogfight's
 // sizes (16 observations, 4 actions, 2 × 256 hidden ReLU, batch 256), libtorch against the
 // fused backend.
-//   BM_SacUpdate/torch  the reference update of bench/sac_torch_reference.h (autograd,
-//                       torch::optim::Adam: the one tests/nn/fused_sac_test.cc checks the
-//                       fused update against), one torch and one OpenBLAS thread;
-//   BM_SacUpdate/fused  fused::SacLearner::Update, one thread.
+//   BM_SacUpdate/torch/threads:n  the reference update of bench/sac_torch_reference.h
+//                       (autograd, torch::optim::Adam: the one tests/nn/fused_sac_test.cc
+//                       checks the fused update against), n torch and n OpenBLAS threads;
+//   BM_SacUpdate/fused/threads:n  fused::SacLearner::Update with n learner threads (the
+//                       batch in chunks of 128 rows; the same result for any n).
 // An iteration is one whole update (critic target, critic step, actor step, α step, Polyak)
 // on the same batch and noise each time (the data do not change the cost).
 // Counters: updates_per_s; for fused also gflops_per_s (SacLearner::UpdateFlops per second).
@@ -13,7 +14,10 @@
 #include <dlfcn.h>
 #include <malloc.h>
 
+#include <string>
+
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 #include <torch/torch.h>
 
 #include "bench_registry.h"
@@ -30,10 +34,10 @@ constexpr int64_t kBatch = 256;
 // it): one torch thread *and* one OpenBLAS thread (OpenBLAS keeps its own pool, which
 // torch::set_num_threads does not reach), and glibc's mmap threshold raised so the step's
 // temporaries stay on the heap instead of being mmapped and faulted in every time.
-void TorchAsTrainingRunsIt() {
-  torch::set_num_threads(1);
+void TorchAsTrainingRunsIt(int threads) {
+  torch::set_num_threads(threads);
   using Fn = void (*)(int);
-  if (auto fn = reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(1);
+  if (auto fn = reinterpret_cast<Fn>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) fn(threads);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
@@ -64,9 +68,9 @@ BenchBatch MakeBatch(const fused::SacConfig& c) {
   return b;
 }
 
-void BM_SacTorch(benchmark::State& state) {
+void BM_SacTorch(benchmark::State& state, int threads) {
   const auto c = DogfightConfig();
-  TorchAsTrainingRunsIt();
+  TorchAsTrainingRunsIt(threads);
   torch::manual_seed(2);
   TorchSac sac(c);
   const BenchBatch b = MakeBatch(c);
@@ -80,8 +84,9 @@ void BM_SacTorch(benchmark::State& state) {
   state.counters["torch_threads"] = torch::get_num_threads();
 }
 
-void BM_SacFused(benchmark::State& state) {
-  const auto c = DogfightConfig();
+void BM_SacFused(benchmark::State& state, int threads) {
+  auto c = DogfightConfig();
+  c.threads = threads;
   fused::SacLearner sac(c);
   sac.InitParams(2);
   const BenchBatch b = MakeBatch(c);
@@ -111,14 +116,16 @@ static RegisterSuite suite(
     "sac", "SAC update/s at the dogfight's sizes (16 obs, 4 act, 2x256, batch 256): torch vs "
     "fused", [] {
       benchmark::AddCustomContext("fused_isa", fused::IsaName(fused::ActiveIsa()));
-      benchmark::RegisterBenchmark("BM_SacUpdate/torch", BM_SacTorch)
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(3.0)
-          ->UseRealTime();
-      benchmark::RegisterBenchmark("BM_SacUpdate/fused", BM_SacFused)
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(3.0)
-          ->UseRealTime();
+      for (const char* backend : {"torch", "fused"}) {
+        for (int threads : {1, 2}) {
+          auto* fn = std::string(backend) == "torch" ? BM_SacTorch : BM_SacFused;
+          benchmark::RegisterBenchmark(
+              fmt::format("BM_SacUpdate/{}/threads:{}", backend, threads).c_str(), fn, threads)
+              ->Unit(benchmark::kMillisecond)
+              ->MinTime(3.0)
+              ->UseRealTime();
+        }
+      }
     });
 
 }  // namespace counterswarm::bench

@@ -215,6 +215,35 @@ TEST(FusedSac, NoScratchGrowthAfterTheFirstUpdateAndRowOrderOnlyRounds) {
   }
 }
 
+// Chunks of SacLearner::kChunk rows, their gradients summed in chunk order: the same bits
+// for any thread count, with the last chunk partial (300 = 128 + 128 + 44).
+TEST(FusedSac, UpdatesAreBitIdenticalForOneTwoAndThreeThreads) {
+  std::vector<std::vector<float>> params;
+  std::vector<float> alphas;
+  for (int threads : {1, 2, 3}) {
+    SacConfig c = Small();
+    c.threads = threads;
+    SacLearner learner(c);
+    learner.InitParams(11);
+    for (uint32_t step = 0; step < 3; ++step) {
+      const Data d = MakeData(c, 300, 20 + step);
+      learner.Update(d.batch, d.eps_next.data(), d.eps_cur.data());
+    }
+    std::vector<float> all(learner.actor_params(),
+                           learner.actor_params() + learner.actor_table().size());
+    all.insert(all.end(), learner.critic_params(),
+               learner.critic_params() + learner.critic_table().size());
+    all.insert(all.end(), learner.target_params(),
+               learner.target_params() + learner.critic_table().size());
+    params.push_back(all);
+    alphas.push_back(learner.log_alpha());
+  }
+  EXPECT_EQ(params[0], params[1]);
+  EXPECT_EQ(params[0], params[2]);
+  EXPECT_EQ(alphas[0], alphas[1]);
+  EXPECT_EQ(alphas[0], alphas[2]);
+}
+
 TEST(FusedSac, ActIsTheSquashedSampleAndTanhOfTheMeanWithoutNoise) {
   const SacConfig c = Small();
   SacLearner learner(c);
@@ -244,6 +273,10 @@ TEST(FusedSac, BadSizesAreClearErrors) {
   c = Small();
   c.tau = 1.5;
   EXPECT_NE(testing::ErrorOf([&] { SacLearner l(c); }).find("tau"), std::string::npos);
+  c = Small();
+  c.threads = 0;
+  EXPECT_NE(testing::ErrorOf([&] { SacLearner l(c); }).find("threads must be in [1, 256]"),
+            std::string::npos);
   SacLearner l(Small());
   Data d = MakeData(Small(), 4, 1);
   SacBatch empty = d.batch;

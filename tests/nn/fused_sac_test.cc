@@ -158,7 +158,9 @@ TEST_P(FusedSacTest, ThreeUpdatesMatchLibtorch) {
 INSTANTIATE_TEST_SUITE_P(Sizes, FusedSacTest,
                          ::testing::Values(Case{"small", 5, 3, 32, 2, 48},
                                            Case{"one_layer", 7, 2, 24, 1, 33},
-                                           Case{"dogfight", 16, 4, 256, 2, 256}),
+                                           Case{"dogfight", 16, 4, 256, 2, 256},
+                                           // 3 chunks of the fused update, the last partial
+                                           Case{"chunks", 6, 2, 32, 2, 300}),
                          [](const auto& p) { return p.param.name; });
 
 }  // namespace

@@ -69,7 +69,11 @@ SacLearner::SacLearner(const SacConfig& c)
   ThrowUnless(c.actor_lr > 0 && c.critic_lr > 0 && c.alpha_lr > 0,
               "fused SAC: learning rates must be > 0 (actor {}, critic {}, alpha {})",
               c.actor_lr, c.critic_lr, c.alpha_lr);
+  ThrowUnless(c.threads >= 1 && c.threads <= 256, "fused SAC: threads must be in [1, 256], got {}",
+              c.threads);
   target_entropy_ = c.target_entropy.value_or(-static_cast<double>(c.act_dim));
+  workers_.resize(c.threads);
+  pool_ = OwnPool(c.threads);
   log_alpha_ = static_cast<float>(c.initial_log_alpha);
   actor_ = Mlp(&actor_table_, &actor_copies_n_, "actor", c.obs_dim, c.hidden, c.hidden_layers,
                2 * c.act_dim, Act::kRelu, false);
@@ -111,6 +115,38 @@ void SacLearner::Reserve(int64_t n) {
   y_.resize(n);
   logp_.resize(n);
   sigma_.resize(n * a);
+  const int64_t chunks = (n + kChunk - 1) / kChunk;
+  chunk_grads_.resize(chunks * std::max(actor_table_.size(), critic_table_.size()));
+  chunk_sums_.resize(chunks);
+}
+
+size_t SacLearner::scratch_capacity() const {
+  size_t c = 0;
+  for (const Worker& w : workers_) c += w.arena.capacity();
+  return c;
+}
+
+void SacLearner::ForChunks(int64_t n, const std::function<void(int64_t, Worker&)>& fn) {
+  const int64_t chunks = (n + kChunk - 1) / kChunk;
+  const int64_t parts = static_cast<int64_t>(workers_.size());
+  if (!pool_.get() || chunks < 2) {
+    for (int64_t c = 0; c < chunks; ++c) fn(c, workers_[0]);
+    return;
+  }
+  pool_.get()->ParallelFor(parts, [&](int64_t t0, int64_t t1) {
+    for (int64_t t = t0; t < t1; ++t) {
+      for (int64_t c = t; c < chunks; c += parts) fn(c, workers_[t]);
+    }
+  });
+}
+
+void SacLearner::SumChunkGradients(int64_t chunks, size_t size, float* out) const {
+  const size_t stride = std::max(actor_table_.size(), critic_table_.size());
+  std::copy_n(chunk_grads_.data(), size, out);
+  for (int64_t c = 1; c < chunks; ++c) {
+    const float* g = chunk_grads_.data() + c * stride;
+    for (size_t j = 0; j < size; ++j) out[j] += g[j];
+  }
 }
 
 void SacLearner::Sample(const float* out, const float* eps, int64_t n, float* a, int64_t lda,
@@ -138,20 +174,144 @@ void SacLearner::Sample(const float* out, const float* eps, int64_t n, float* a,
 }
 
 void SacLearner::InputGrad(const Mlp& mlp, const float* copies, const Mlp::Tape& tape,
-                           float* dy, float* dx, int64_t lddx, bool accumulate) {
+                           float* dy, float* dx, int64_t lddx, bool accumulate,
+                           Arena<float>& arena) const {
   const int64_t n = tape.n;
   const auto& layers = mlp.layers();
   for (size_t l = layers.size(); l-- > 0;) {
     const Dense& d = layers[l];
     ActivationBackward(d.act, tape.y[l], d.out, dy, d.out, n, d.out);
     if (l > 0) {
-      float* dprev = arena_.Take(static_cast<size_t>(n) * d.in);
+      float* dprev = arena.Take(static_cast<size_t>(n) * d.in);
       LinearInputGrad(dy, d.out, n, d.out, copies + d.w, d.in, dprev, d.in, false);
       dy = dprev;
     } else {
       LinearInputGrad(dy, d.out, n, d.out, copies + d.w, d.in, dx, lddx, accumulate);
     }
   }
+}
+
+// Rows of chunk c of a batch of n: [begin, begin + m).
+namespace {
+struct Rows {
+  int64_t begin, m;
+};
+Rows ChunkRows(int64_t c, int64_t n) {
+  const int64_t begin = c * SacLearner::kChunk;
+  return {begin, std::min(SacLearner::kChunk, n - begin)};
+}
+}  // namespace
+
+void SacLearner::TargetChunk(const SacBatch& b, const float* eps_next, float alpha, int64_t c,
+                             Arena<float>& arena) {
+  const auto [begin, m] = ChunkRows(c, batch_n_);
+  const int na = config_.act_dim, no = config_.obs_dim, dq = no + na;
+  arena.Reset();
+  Mlp::Tape tape;
+  const float* next_obs = b.next_obs + begin * no;
+  const float* out =
+      actor_.Forward({actor_params_.data(), nullptr}, arena, next_obs, no, m, &tape);
+  float* qin = arena.Take(static_cast<size_t>(m) * dq);
+  Concat(next_obs, no, nullptr, na, m, qin);
+  float* logp = logp_.data() + begin;
+  Sample(out, eps_next + begin * na, m, qin + no, dq, logp, nullptr);
+  const Weights wt{target_params_.data(), nullptr};
+  const float* q1 = qf1_.Forward(wt, arena, qin, dq, m, &tape);
+  const float* q2 = qf2_.Forward(wt, arena, qin, dq, m, &tape);
+  const float gamma = static_cast<float>(config_.gamma);
+  for (int64_t i = 0; i < m; ++i) {
+    const float v = std::min(q1[i], q2[i]) - alpha * logp[i];
+    y_[begin + i] = b.reward[begin + i] + (1.f - b.done[begin + i]) * gamma * v;
+  }
+  arena.Reset();
+}
+
+void SacLearner::CriticChunk(const SacBatch& b, int64_t c, Arena<float>& arena) {
+  const auto [begin, m] = ChunkRows(c, batch_n_);
+  const int na = config_.act_dim, no = config_.obs_dim, dq = no + na;
+  const float inv_n = 1.f / static_cast<float>(batch_n_);
+  arena.Reset();
+  const Weights w{critic_params_.data(), critic_copies_.data()};
+  float* qin = arena.Take(static_cast<size_t>(m) * dq);
+  Concat(b.obs + begin * no, no, b.action + begin * na, na, m, qin);
+  Mlp::Tape t1, t2;
+  const float* q1 = qf1_.Forward(w, arena, qin, dq, m, &t1);
+  const float* q2 = qf2_.Forward(w, arena, qin, dq, m, &t2);
+  float* d1 = arena.Take(m);
+  float* d2 = arena.Take(m);
+  ChunkSums& sums = chunk_sums_[c];
+  sums = {};
+  for (int64_t i = 0; i < m; ++i) {
+    const float y = y_[begin + i];
+    const float e1 = q1[i] - y, e2 = q2[i] - y;
+    sums.l1 += double{e1} * e1;
+    sums.l2 += double{e2} * e2;
+    sums.qsum += q1[i];
+    d1[i] = 2.f * e1 * inv_n;
+    d2[i] = 2.f * e2 * inv_n;
+  }
+  float* grad = chunk_grads_.data() + c * std::max(actor_table_.size(), critic_table_.size());
+  std::fill_n(grad, critic_table_.size(), 0.f);
+  qf1_.Backward(w, arena, t1, d1, grad);
+  qf2_.Backward(w, arena, t2, d2, grad);
+  arena.Reset();
+}
+
+void SacLearner::ActorChunk(const SacBatch& b, const float* eps_cur, float alpha, int64_t c,
+                            Arena<float>& arena) {
+  const auto [begin, m] = ChunkRows(c, batch_n_);
+  const int na = config_.act_dim, no = config_.obs_dim, dq = no + na;
+  const float inv_n = 1.f / static_cast<float>(batch_n_);
+  arena.Reset();
+  Mlp::Tape ta, t1, t2;
+  const Weights wa{actor_params_.data(), actor_copies_.data()};
+  const Weights wc{critic_params_.data(), critic_copies_.data()};
+  const float* obs = b.obs + begin * no;
+  const float* eps = eps_cur + begin * na;
+  float* logp = logp_.data() + begin;
+  float* sigma = sigma_.data() + begin * na;
+  const float* out = actor_.Forward(wa, arena, obs, no, m, &ta);
+  float* qin = arena.Take(static_cast<size_t>(m) * dq);
+  Concat(obs, no, nullptr, na, m, qin);
+  Sample(out, eps, m, qin + no, dq, logp, sigma);
+  const float* q1 = qf1_.Forward(wc, arena, qin, dq, m, &t1);
+  const float* q2 = qf2_.Forward(wc, arena, qin, dq, m, &t2);
+  float* d1 = arena.Take(m);
+  float* d2 = arena.Take(m);
+  ChunkSums& sums = chunk_sums_[c];
+  for (int64_t i = 0; i < m; ++i) {
+    sums.actor += double{alpha} * logp[i] - std::min(q1[i], q2[i]);
+    sums.logp += logp[i];
+    // ∂(−min)/∂Q with libtorch's tie rule (half the gradient to each side).
+    const float w1 = q1[i] < q2[i] ? 1.f : q1[i] == q2[i] ? 0.5f : 0.f;
+    d1[i] = -w1 * inv_n;
+    d2[i] = -(1.f - w1) * inv_n;
+  }
+  // ∂L/∂(s, ã) of both critics; only the action columns are used.
+  float* dx = arena.Take(static_cast<size_t>(m) * dq);
+  InputGrad(qf1_, critic_copies_.data(), t1, d1, dx, dq, false, arena);
+  InputGrad(qf2_, critic_copies_.data(), t2, d2, dx, dq, true, arena);
+  // Back through the sample, with u = μ + σε, a = tanh(u), c = ∂(−log(1 − a² + δ))/∂u:
+  //   ∂L/∂μ     = (α/n)·c + ∂L/∂a·(1 − a²)   (the Gaussian term's μ-dependence cancels)
+  //   ∂L/∂log σ = σε·∂L/∂μ − α/n             (0 where log σ is clamped)
+  float* dout = arena.Take(static_cast<size_t>(m) * 2 * na);
+  const float an = alpha * inv_n;
+  for (int64_t i = 0; i < m; ++i) {
+    const float* raw_ls = out + i * 2 * na + na;
+    const float* e = eps + i * na;
+    for (int k = 0; k < na; ++k) {
+      const float act = qin[i * dq + no + k], one_m = 1.f - act * act;
+      const float cc = 2.f * act * one_m / (one_m + kSquashEps);
+      const float dmu = an * cc + dx[i * dq + no + k] * one_m;
+      const bool inside = raw_ls[k] >= kLogStdMin && raw_ls[k] <= kLogStdMax;
+      dout[i * 2 * na + k] = dmu;
+      dout[i * 2 * na + na + k] = inside ? sigma[i * na + k] * e[k] * dmu - an : 0.f;
+    }
+  }
+  float* grad = chunk_grads_.data() + c * std::max(actor_table_.size(), critic_table_.size());
+  std::fill_n(grad, actor_table_.size(), 0.f);
+  actor_.Backward(wa, arena, ta, dout, grad);
+  arena.Reset();
 }
 
 SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const float* eps_cur) {
@@ -161,116 +321,46 @@ SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const floa
               "fused SAC update: the batch needs obs, action, reward, next_obs and done");
   ThrowUnless(eps_next && eps_cur, "fused SAC update: missing noise (eps_next, eps_cur)");
   Reserve(n);
-  const int na = config_.act_dim, no = config_.obs_dim, dq = no + na;
-  const float inv_n = 1.f / static_cast<float>(n);
+  batch_n_ = n;
+  const int64_t chunks = (n + kChunk - 1) / kChunk;
   const float alpha = std::exp(log_alpha_);
   SacStats st;
   st.alpha = alpha;
 
   // 1. Critic target from the next states (no gradient).
-  arena_.Reset();
-  {
-    Mlp::Tape tape;
-    const float* out =
-        actor_.Forward({actor_params_.data(), nullptr}, arena_, b.next_obs, no, n, &tape);
-    float* qin = arena_.Take(static_cast<size_t>(n) * dq);
-    Concat(b.next_obs, no, nullptr, na, n, qin);
-    Sample(out, eps_next, n, qin + no, dq, logp_.data(), nullptr);
-    const Weights wt{target_params_.data(), nullptr};
-    const float* q1 = qf1_.Forward(wt, arena_, qin, dq, n, &tape);
-    const float* q2 = qf2_.Forward(wt, arena_, qin, dq, n, &tape);
-    const float gamma = static_cast<float>(config_.gamma);
-    for (int64_t i = 0; i < n; ++i) {
-      const float v = std::min(q1[i], q2[i]) - alpha * logp_[i];
-      y_[i] = b.reward[i] + (1.f - b.done[i]) * gamma * v;
-    }
-  }
+  ForChunks(n, [&](int64_t c, Worker& w) { TargetChunk(b, eps_next, alpha, c, w.arena); });
 
   // 2. Critic loss Σ_j mean (Q_j − y)² and one Adam step on both critics.
-  arena_.Reset();
-  {
-    const Weights w{critic_params_.data(), critic_copies_.data()};
-    float* qin = arena_.Take(static_cast<size_t>(n) * dq);
-    Concat(b.obs, no, b.action, na, n, qin);
-    Mlp::Tape t1, t2;
-    const float* q1 = qf1_.Forward(w, arena_, qin, dq, n, &t1);
-    const float* q2 = qf2_.Forward(w, arena_, qin, dq, n, &t2);
-    float* d1 = arena_.Take(n);
-    float* d2 = arena_.Take(n);
-    double l1 = 0, l2 = 0, qsum = 0;
-    for (int64_t i = 0; i < n; ++i) {
-      const float e1 = q1[i] - y_[i], e2 = q2[i] - y_[i];
-      l1 += double{e1} * e1;
-      l2 += double{e2} * e2;
-      qsum += q1[i];
-      d1[i] = 2.f * e1 * inv_n;
-      d2[i] = 2.f * e2 * inv_n;
-    }
-    st.qf1_loss = l1 / static_cast<double>(n);
-    st.qf2_loss = l2 / static_cast<double>(n);
-    st.critic_loss = st.qf1_loss + st.qf2_loss;
-    st.qf1_mean = qsum / static_cast<double>(n);
-    std::fill(critic_grad_.begin(), critic_grad_.end(), 0.f);
-    qf1_.Backward(w, arena_, t1, d1, critic_grad_.data());
-    qf2_.Backward(w, arena_, t2, d2, critic_grad_.data());
-    critic_adam_.Step(critic_params_.data(), critic_grad_.data(), config_.critic_lr,
-                      config_.adam_eps);
-    RefreshCopiesTiled(qf1_, critic_params_.data(), critic_copies_.data());
-    RefreshCopiesTiled(qf2_, critic_params_.data(), critic_copies_.data());
+  ForChunks(n, [&](int64_t c, Worker& w) { CriticChunk(b, c, w.arena); });
+  SumChunkGradients(chunks, critic_table_.size(), critic_grad_.data());
+  double l1 = 0, l2 = 0, qsum = 0;
+  for (int64_t c = 0; c < chunks; ++c) {
+    l1 += chunk_sums_[c].l1;
+    l2 += chunk_sums_[c].l2;
+    qsum += chunk_sums_[c].qsum;
   }
+  st.qf1_loss = l1 / static_cast<double>(n);
+  st.qf2_loss = l2 / static_cast<double>(n);
+  st.critic_loss = st.qf1_loss + st.qf2_loss;
+  st.qf1_mean = qsum / static_cast<double>(n);
+  critic_adam_.Step(critic_params_.data(), critic_grad_.data(), config_.critic_lr,
+                    config_.adam_eps);
+  RefreshCopiesTiled(qf1_, critic_params_.data(), critic_copies_.data());
+  RefreshCopiesTiled(qf2_, critic_params_.data(), critic_copies_.data());
 
   // 3. Actor loss mean(α log π − min(Q1, Q2)) through the updated critics.
-  arena_.Reset();
-  {
-    Mlp::Tape ta, t1, t2;
-    const Weights wa{actor_params_.data(), actor_copies_.data()};
-    const Weights wc{critic_params_.data(), critic_copies_.data()};
-    const float* out = actor_.Forward(wa, arena_, b.obs, no, n, &ta);
-    float* qin = arena_.Take(static_cast<size_t>(n) * dq);
-    Concat(b.obs, no, nullptr, na, n, qin);
-    Sample(out, eps_cur, n, qin + no, dq, logp_.data(), sigma_.data());
-    const float* q1 = qf1_.Forward(wc, arena_, qin, dq, n, &t1);
-    const float* q2 = qf2_.Forward(wc, arena_, qin, dq, n, &t2);
-    float* d1 = arena_.Take(n);
-    float* d2 = arena_.Take(n);
-    double loss = 0, lp = 0;
-    for (int64_t i = 0; i < n; ++i) {
-      loss += double{alpha} * logp_[i] - std::min(q1[i], q2[i]);
-      lp += logp_[i];
-      // ∂(−min)/∂Q with libtorch's tie rule (half the gradient to each side).
-      const float w1 = q1[i] < q2[i] ? 1.f : q1[i] == q2[i] ? 0.5f : 0.f;
-      d1[i] = -w1 * inv_n;
-      d2[i] = -(1.f - w1) * inv_n;
-    }
-    st.actor_loss = loss / static_cast<double>(n);
-    st.log_pi = lp / static_cast<double>(n);
-    // ∂L/∂(s, ã) of both critics; only the action columns are used.
-    float* dx = arena_.Take(static_cast<size_t>(n) * dq);
-    InputGrad(qf1_, critic_copies_.data(), t1, d1, dx, dq, false);
-    InputGrad(qf2_, critic_copies_.data(), t2, d2, dx, dq, true);
-    // Back through the sample, with u = μ + σε, a = tanh(u), c = ∂(−log(1 − a² + δ))/∂u:
-    //   ∂L/∂μ     = (α/n)·c + ∂L/∂a·(1 − a²)   (the Gaussian term's μ-dependence cancels)
-    //   ∂L/∂log σ = σε·∂L/∂μ − α/n             (0 where log σ is clamped)
-    float* dout = arena_.Take(static_cast<size_t>(n) * 2 * na);
-    const float an = alpha * inv_n;
-    for (int64_t i = 0; i < n; ++i) {
-      const float* raw_ls = out + i * 2 * na + na;
-      const float* e = eps_cur + i * na;
-      for (int k = 0; k < na; ++k) {
-        const float act = qin[i * dq + no + k], one_m = 1.f - act * act;
-        const float c = 2.f * act * one_m / (one_m + kSquashEps);
-        const float dmu = an * c + dx[i * dq + no + k] * one_m;
-        const bool inside = raw_ls[k] >= kLogStdMin && raw_ls[k] <= kLogStdMax;
-        dout[i * 2 * na + k] = dmu;
-        dout[i * 2 * na + na + k] = inside ? sigma_[i * na + k] * e[k] * dmu - an : 0.f;
-      }
-    }
-    std::fill(actor_grad_.begin(), actor_grad_.end(), 0.f);
-    actor_.Backward(wa, arena_, ta, dout, actor_grad_.data());
-    actor_adam_.Step(actor_params_.data(), actor_grad_.data(), config_.actor_lr,
-                     config_.adam_eps);
-    RefreshCopiesTiled(actor_, actor_params_.data(), actor_copies_.data());
+  ForChunks(n, [&](int64_t c, Worker& w) { ActorChunk(b, eps_cur, alpha, c, w.arena); });
+  SumChunkGradients(chunks, actor_table_.size(), actor_grad_.data());
+  double loss = 0, lp = 0;
+  for (int64_t c = 0; c < chunks; ++c) {
+    loss += chunk_sums_[c].actor;
+    lp += chunk_sums_[c].logp;
   }
+  st.actor_loss = loss / static_cast<double>(n);
+  st.log_pi = lp / static_cast<double>(n);
+  actor_adam_.Step(actor_params_.data(), actor_grad_.data(), config_.actor_lr,
+                   config_.adam_eps);
+  RefreshCopiesTiled(actor_, actor_params_.data(), actor_copies_.data());
 
   // 4. Temperature: L_α = mean(−log α · (log π + H̄)), log π detached (0 without autotune).
   if (config_.autotune) {
@@ -288,7 +378,6 @@ SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const floa
   float* t = target_params_.data();
   const float* p = critic_params_.data();
   for (size_t j = 0; j < target_params_.size(); ++j) t[j] = tau * p[j] + keep * t[j];
-  arena_.Reset();
   return st;
 }
 
@@ -296,19 +385,20 @@ void SacLearner::Act(const float* obs, int64_t n, const float* eps, float* actio
   ThrowUnless(n >= 0 && (n == 0 || (obs && action)), "fused SAC act: bad arguments");
   if (n == 0) return;
   const int na = config_.act_dim;
-  arena_.Reset();
+  Arena<float>& arena = workers_[0].arena;
+  arena.Reset();
   Mlp::Tape tape;
   const float* out =
-      actor_.Forward({actor_params_.data(), nullptr}, arena_, obs, config_.obs_dim, n, &tape);
+      actor_.Forward({actor_params_.data(), nullptr}, arena, obs, config_.obs_dim, n, &tape);
   if (eps) {
-    float* logp = arena_.Take(n);
+    float* logp = arena.Take(n);
     Sample(out, eps, n, action, na, logp, nullptr);
   } else {
     for (int64_t i = 0; i < n; ++i) {
       for (int k = 0; k < na; ++k) action[i * na + k] = std::tanh(out[i * 2 * na + k]);
     }
   }
-  arena_.Reset();
+  arena.Reset();
 }
 
 double SacLearner::UpdateFlops(int64_t n) const {

@@ -33,14 +33,21 @@
 //   5. targets ← τ·critics + (1 − τ)·targets.
 // α = exp(log α) is read once at the start of the update and used in steps 1 and 3.
 //
-// Memory: one scratch arena, reset between the stages; after the first update at a batch
-// size nothing is allocated (a larger batch grows the buffers once).
+// Chunks and threads (as the PPO update's, docs/performance.md): stages 1–3 work on chunks of
+// kChunk rows, each chunk's forward, loss and backward in one thread's scratch arena, and
+// the chunks' gradients and loss sums are added in chunk order, so the result is
+// bit-identical for any `threads`. Adam, the temperature and the Polyak step run on the
+// caller. Memory: after the first update at a batch size nothing is allocated (a larger
+// batch grows the buffers once).
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "counterswarm/common/thread_pool.h"
 #include "counterswarm/fused/adam.h"
 #include "counterswarm/fused/arena.h"
 #include "counterswarm/fused/mlp.h"
@@ -60,6 +67,7 @@ struct SacConfig {
   double initial_log_alpha = 0.0;
   bool autotune = true;  // false: α stays exp(initial_log_alpha)
   std::optional<double> target_entropy;  // H̄; unset: −act_dim
+  int threads = 1;  // learner threads including the caller (the result is the same for any)
 };
 
 /// One batch from the replay buffer, n rows each (row-major, batch-major).
@@ -83,6 +91,8 @@ struct SacStats {
 
 class SacLearner {
  public:
+  static constexpr int64_t kChunk = 128;
+
   /// Zero parameters: copy them in (then RefreshCopies()) or call InitParams. Throws Error
   /// for sizes out of range.
   explicit SacLearner(const SacConfig& config);
@@ -127,17 +137,52 @@ class SacLearner {
   const std::vector<float>& critic_grad() const { return critic_grad_; }
   const std::vector<float>& actor_grad() const { return actor_grad_; }
   /// Floats of scratch reserved (constant after the first update at a batch size).
-  size_t scratch_capacity() const { return arena_.capacity(); }
+  size_t scratch_capacity() const;
 
  private:
+  struct Worker {
+    Arena<float> arena;
+  };
+  // The learner's own pool; a copy of the learner (tests copy it) gets a fresh one.
+  class OwnPool {
+   public:
+    explicit OwnPool(int threads = 1)
+        : pool_(threads > 1 ? std::make_unique<ThreadPool>(threads) : nullptr) {}
+    OwnPool(const OwnPool& o) : OwnPool(o.pool_ ? o.pool_->num_threads() : 1) {}
+    OwnPool& operator=(const OwnPool& o) {
+      if (this != &o) pool_ = OwnPool(o).Release();
+      return *this;
+    }
+    OwnPool(OwnPool&&) = default;
+    OwnPool& operator=(OwnPool&&) = default;
+    ThreadPool* get() const { return pool_.get(); }
+
+   private:
+    std::unique_ptr<ThreadPool> Release() { return std::move(pool_); }
+    std::unique_ptr<ThreadPool> pool_;
+  };
+  // Loss sums of one chunk (added in chunk order).
+  struct ChunkSums {
+    double l1 = 0, l2 = 0, qsum = 0, actor = 0, logp = 0;
+  };
   // Policy sample of the actor's output `out` (n × 2A) with noise eps: writes a (n × A,
   // row stride lda) and log π (n), and σ (n × A) for the backward when `sigma` is non-null.
   void Sample(const float* out, const float* eps, int64_t n, float* a, int64_t lda,
               float* logp, float* sigma) const;
   // ∂L/∂x of an MLP for ∂L/∂y (overwritten), without its parameter gradients; adds to dx.
   void InputGrad(const Mlp& mlp, const float* copies, const Mlp::Tape& tape, float* dy,
-                 float* dx, int64_t lddx, bool accumulate);
+                 float* dx, int64_t lddx, bool accumulate, Arena<float>& arena) const;
   void Reserve(int64_t n);
+  // fn(chunk, worker) for every chunk of n rows; chunk c runs on worker c mod threads.
+  void ForChunks(int64_t n, const std::function<void(int64_t, Worker&)>& fn);
+  // The three stages of one chunk (rows [c·kChunk, …) of the batch of n rows).
+  void TargetChunk(const SacBatch& b, const float* eps_next, float alpha, int64_t c,
+                   Arena<float>& arena);
+  void CriticChunk(const SacBatch& b, int64_t c, Arena<float>& arena);
+  void ActorChunk(const SacBatch& b, const float* eps_cur, float alpha, int64_t c,
+                  Arena<float>& arena);
+  // out = the sum of the chunks' gradients (each `size` floats), in chunk order.
+  void SumChunkGradients(int64_t chunks, size_t size, float* out) const;
 
   SacConfig config_;
   double target_entropy_ = 0;
@@ -149,10 +194,12 @@ class SacLearner {
   std::vector<float> actor_grad_, critic_grad_;
   float log_alpha_ = 0;
   Adam actor_adam_, critic_adam_, alpha_adam_;
-  Arena<float> arena_;
-  // Per-row state that outlives an arena stage (sized to the largest batch seen).
-  int64_t capacity_ = 0;
-  std::vector<float> y_, logp_, sigma_;
+  OwnPool pool_;
+  std::vector<Worker> workers_;
+  // Per-row and per-chunk state that outlives a stage (sized to the largest batch seen).
+  int64_t capacity_ = 0, batch_n_ = 0;
+  std::vector<float> y_, logp_, sigma_, chunk_grads_;
+  std::vector<ChunkSums> chunk_sums_;
 };
 
 }  // namespace counterswarm::fused

@@ -95,6 +95,9 @@ TEST_P(FusedPpoGradient, MinibatchGradientEqualsAutograd) {
   std::vector<int64_t> perm(rows);
   std::iota(perm.begin(), perm.end(), int64_t{0});
   std::reverse(perm.begin(), perm.end());
+  // Repeated rows (a minibatch drawn with replacement) take the learner's std::sort path;
+  // distinct ones its bitmap sort.
+  if (c.kind == "mean") perm[1] = perm[0], perm[7] = perm[3];
   FusedLearner::Options o;
   o.loss = {0.2, c.value_clip, 0.5, c.entropy_coef};
   const auto st = learner.Step(View(r, critic), perm.data(), n, o);

@@ -79,7 +79,9 @@ std::unique_ptr<Player> MakeScriptedPlayer(const env::dogfight::DogfightConfig& 
 
 std::unique_ptr<Player> MakeActorPlayer(const fused::SacLearner& learner, bool deterministic,
                                         std::string name) {
-  auto copy = std::make_unique<fused::SacLearner>(learner.config());
+  fused::SacConfig config = learner.config();
+  config.threads = 1;  // it only acts on a few rows per tick
+  auto copy = std::make_unique<fused::SacLearner>(config);
   std::memcpy(copy->actor_params(), learner.actor_params(),
               learner.actor_table().size() * sizeof(float));
   copy->RefreshCopies();

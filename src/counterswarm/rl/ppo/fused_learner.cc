@@ -1,6 +1,7 @@
 #include "counterswarm/rl/ppo/fused_learner.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -128,14 +129,49 @@ void FusedLearner::RunChunk(Worker& w, const Rollout& r, const int64_t* idx, int
   net_.Backward(w.ctx, w.dmu.data(), w.dvalue.data(), g);
 }
 
+void FusedLearner::SortRows(const int64_t* idx, int64_t n) {
+  // A minibatch of a shuffled rollout holds each row once: marking the rows in a bitmap and
+  // reading it back sorts them in O(n + rows / 64), where std::sort of 4096 rows was ~2 % of
+  // an update, all of it on the caller while the other threads wait. Negative or repeated
+  // rows fall back to std::sort.
+  sorted_.resize(n);
+  int64_t max_row = 0;
+  bool negative = false;
+  for (int64_t i = 0; i < n; ++i) {
+    max_row = std::max(max_row, idx[i]);
+    negative |= idx[i] < 0;
+  }
+  const size_t words = static_cast<size_t>(max_row / 64 + 1);
+  bool repeated = negative;
+  if (!negative) {
+    row_bits_.assign(words, 0);
+    for (int64_t i = 0; i < n && !repeated; ++i) {
+      const uint64_t bit = uint64_t{1} << (idx[i] & 63);
+      uint64_t& word = row_bits_[idx[i] >> 6];
+      repeated = (word & bit) != 0;
+      word |= bit;
+    }
+  }
+  if (repeated) {
+    std::copy_n(idx, n, sorted_.begin());
+    std::sort(sorted_.begin(), sorted_.end());
+    return;
+  }
+  int64_t k = 0;
+  for (size_t w = 0; w < words; ++w) {
+    for (uint64_t bits = row_bits_[w]; bits != 0; bits &= bits - 1) {
+      sorted_[k++] = static_cast<int64_t>(w * 64 + std::countr_zero(bits));
+    }
+  }
+}
+
 FusedLearner::Stats FusedLearner::Step(const Rollout& r, const int64_t* idx, int64_t n,
                                        const Options& o) {
   ThrowUnless(n >= 1, "FusedLearner::Step: empty minibatch");
   // The same minibatch, visited in storage order: the gathers then walk the rollout
   // forwards instead of jumping around it (the loss is a mean over the set, so only the
   // float rounding of the sums depends on the order).
-  sorted_.assign(idx, idx + n);
-  std::sort(sorted_.begin(), sorted_.end());
+  SortRows(idx, n);
   idx = sorted_.data();
   ThrowUnless(net_.spec().action_dim <= 64, "fused PPO: at most 64 action dimensions");
   const size_t p = net_.num_params();

@@ -76,6 +76,8 @@ class FusedLearner {
   struct ChunkSums {
     double policy = 0, value = 0, kl = 0, clipped = 0, flops = 0;
   };
+  // sorted_ = idx[0..n) in increasing order.
+  void SortRows(const int64_t* idx, int64_t n);
   void RunChunk(Worker& w, const Rollout& r, const int64_t* idx, int64_t n, int64_t chunk,
                 const Options& o);
 
@@ -87,6 +89,7 @@ class FusedLearner {
   std::vector<ChunkSums> chunk_sums_;
   double update_flops_ = 0;
   std::vector<int64_t> iota_, sorted_;
+  std::vector<uint64_t> row_bits_;
 };
 
 }  // namespace counterswarm::rl::ppo

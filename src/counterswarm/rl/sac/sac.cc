@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "counterswarm/common/check.h"
+#include "counterswarm/common/thread_pool.h"
 
 namespace counterswarm::rl::sac {
 
@@ -37,6 +38,8 @@ void SacConfig::Validate() const {
               "sac.initial_alpha must be > 0, got {}", initial_alpha);
   ThrowUnless(std::isfinite(target_entropy_per_dim) && std::abs(target_entropy_per_dim) <= 100,
               "sac.target_entropy_per_dim must be in [-100, 100], got {}", target_entropy_per_dim);
+  ThrowUnless(learner_threads >= 0 && learner_threads <= 256,
+              "sac.learner_threads must be in [0, 256] (0 = all cores), got {}", learner_threads);
 }
 
 fused::SacConfig LearnerConfig(const SacConfig& c, int obs_dim, int act_dim) {
@@ -53,6 +56,7 @@ fused::SacConfig LearnerConfig(const SacConfig& c, int obs_dim, int act_dim) {
   f.initial_log_alpha = std::log(c.initial_alpha);
   f.autotune = c.autotune;
   f.target_entropy = c.target_entropy_per_dim * act_dim;
+  f.threads = c.learner_threads > 0 ? c.learner_threads : ThreadPool::DefaultThreads();
   return f;
 }
 

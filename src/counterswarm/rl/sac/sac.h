@@ -56,6 +56,7 @@ struct SacConfig {
   double initial_alpha = 1.0;       // α at the start (SB3's "auto" starts at 1)
   double target_entropy_per_dim = -1.0;  // H̄ = this × action dim (SB3: −dim A)
   bool checkpoint_replay_buffer = true;  // the buffer goes into latest.ckpt (exact resume)
+  int learner_threads = 0;  // threads of the update; 0 = all cores (same result for any)
 
   template <class V>
   void Visit(V& v) {
@@ -76,6 +77,7 @@ struct SacConfig {
     v("initial_alpha", initial_alpha);
     v("target_entropy_per_dim", target_entropy_per_dim);
     v("checkpoint_replay_buffer", checkpoint_replay_buffer);
+    v("learner_threads", learner_threads);
   }
   /// Throws Error naming the key and the expected range.
   void Validate() const;
