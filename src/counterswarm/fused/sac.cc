@@ -279,6 +279,7 @@ void SacLearner::ActorChunk(const SacBatch& b, const float* eps_cur, float alpha
   float* d1 = arena.Take(m);
   float* d2 = arena.Take(m);
   ChunkSums& sums = chunk_sums_[c];
+  sums.actor = sums.logp = 0;
   for (int64_t i = 0; i < m; ++i) {
     sums.actor += double{alpha} * logp[i] - std::min(q1[i], q2[i]);
     sums.logp += logp[i];
