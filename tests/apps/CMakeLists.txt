@@ -429,6 +429,10 @@ if(TARGET cs_rl_ppo)
   cs_cli_test(cli_dogfight_bad_health ${bad} --expect-stderr "^counterswarm: error: .*health"
               --out-dir ${runs}/dogfight-bad-health --expect-no-file "*"
               -- dogfight train --set env.generations=[{health=-1}] --out ${runs}/dogfight-bad-health)
+  # An error only the arena finds (its airframe file) also leaves no run directory behind.
+  cs_cli_test(cli_dogfight_unknown_airframe ${bad} --expect-stderr "^counterswarm: error: .*unknown airframe 'no_such_quad'"
+              --out-dir ${runs}/dogfight-bad-airframe --expect-no-file "*"
+              -- dogfight train --set env.airframe=no_such_quad --out ${runs}/dogfight-bad-airframe)
   cs_cli_test(cli_train_bad_env ${bad} --expect-stderr "^counterswarm: error: .*unknown env 'warp'"
               --out-dir ${runs}/train-bad-env --expect-no-file "*"
               -- train --env warp --out ${runs}/train-bad-env)

@@ -462,6 +462,34 @@ TEST(DogfightEnv, ActionsMoveTheSetPointsWithinTheirLimits) {
   EXPECT_NEAR(env.velocity_setpoint(kTrainer).x(), env.velocity_setpoint(kTrainer).y(), 0.3);
 }
 
+TEST(DogfightEnv, HeadingFrameActionsTurnWithTheDronesYaw) {
+  DogfightConfig c = Unshaped();
+  c.action.frame = "heading";
+  DogfightEnv env(c);
+  // The trainee faces +y (yaw π/2), the trainer −x (yaw π).
+  env.ResetTo(Drone({0, 0, 40}, 0.5 * kPi), Drone({30, 0, 40}, kPi));
+  // Forward and up for the trainee; left for the trainer.
+  env.Step(std::vector<float>{1, 0, 0.5f, 0, 0, 1, 0, 0});
+  const Eigen::Vector3d v0 = env.velocity_setpoint(kTrainee), v1 = env.velocity_setpoint(kTrainer);
+  // Spawned at rest and hovering, so each yaw is still its spawn yaw on the first tick.
+  EXPECT_NEAR(v0.x(), 0.0, 1e-6);
+  EXPECT_NEAR(v0.y(), 0.2, 1e-6);
+  EXPECT_NEAR(v0.z(), 0.1, 1e-12);
+  EXPECT_NEAR(v1.x(), 0.0, 1e-6);  // left of −x is −y
+  EXPECT_NEAR(v1.y(), -0.2, 1e-6);
+  EXPECT_NEAR(v1.z(), 0.0, 1e-12);
+  // The world frame (default) reads the same action along world axes.
+  DogfightEnv world(Unshaped());
+  world.ResetTo(Drone({0, 0, 40}, 0.5 * kPi), Drone({30, 0, 40}, kPi));
+  world.Step(std::vector<float>{1, 0, 0.5f, 0, 0, 1, 0, 0});
+  EXPECT_NEAR(world.velocity_setpoint(kTrainee).x(), 0.2, 1e-12);
+  EXPECT_NEAR(world.velocity_setpoint(kTrainer).y(), 0.2, 1e-12);
+  // An unknown frame is refused, naming the choices.
+  c.action.frame = "body";
+  EXPECT_NE(ErrorOf([&] { DogfightEnv bad(c); }).find("action.frame must be one of world, heading"),
+            std::string::npos);
+}
+
 TEST(DogfightEnv, ActionRepeatEqualsTheSameActionOnEveryTick) {
   // Shaped, so the summed reward is checked as well as the terminal one.
   DogfightConfig one;

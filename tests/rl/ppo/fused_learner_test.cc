@@ -1,7 +1,8 @@
 // The fused PPO learner against the libtorch backend: the minibatch gradient against
 // autograd of PpoLossTerms (clipped and plain value loss, entropy bonus, several chunks),
 // the loss curve of the first updates from the same weights and batch, bit-identical
-// training for 1 and 2 threads, and checkpoints that load in either backend.
+// training for 1 and 2 threads, checkpoints that load in either backend, and the same
+// next iterations in both from a mid-training checkpoint.
 #include "counterswarm/rl/ppo/fused_learner.h"
 
 #include <algorithm>
@@ -216,6 +217,30 @@ TEST(FusedPpo, CheckpointsLoadInEitherBackend) {
   EXPECT_EQ(back.fused_learner()->adam().step(), 2 * fast.fused_learner()->adam().step());
   back.Iterate();
   EXPECT_TRUE(std::isfinite(back.ParameterChecksum()));
+}
+
+// Not only from the initial weights: from a state a few iterations into training (its
+// rollouts, GAE, shuffles, update and Adam moments), both backends take the same next
+// iterations to float rounding. This is the check behind docs/reproduction-fig3.2.md's
+// "the backends differ only by rounding, amplified by the training's chaos".
+TEST(FusedPpo, FromAMidTrainingCheckpointBothBackendsTakeTheSameNextIterations) {
+  PerimeterPpo trained(Tiny("fused", 1));
+  for (int i = 0; i < 4; ++i) trained.Iterate();
+  const auto bytes = trained.CheckpointBytes();
+  PerimeterPpo fast(Tiny("fused", 2)), torch_run(Tiny("torch", 1));
+  fast.LoadCheckpointBytes(bytes);
+  torch_run.LoadCheckpointBytes(bytes);
+  for (int i = 0; i < 2; ++i) {
+    const auto a = fast.Iterate(), b = torch_run.Iterate();
+    const auto near = [](double x, double y) { return std::abs(x - y) <= 1e-4 * (1 + std::abs(y)); };
+    EXPECT_PRED2(near, a.policy_loss, b.policy_loss) << "iteration " << i;
+    EXPECT_PRED2(near, a.value_loss, b.value_loss) << "iteration " << i;
+    EXPECT_PRED2(near, a.entropy, b.entropy) << "iteration " << i;
+    EXPECT_PRED2(near, a.approx_kl, b.approx_kl) << "iteration " << i;
+    EXPECT_PRED2(near, a.explained_variance, b.explained_variance) << "iteration " << i;
+  }
+  EXPECT_NEAR(fast.ParameterChecksum(), torch_run.ParameterChecksum(),
+              1e-4 * (1 + std::abs(torch_run.ParameterChecksum())));
 }
 
 }  // namespace

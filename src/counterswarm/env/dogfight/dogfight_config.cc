@@ -18,6 +18,12 @@ ObsFrame ParseObsFrame(const std::string& name) {
   throw Error(fmt::format("obs.frame must be one of world, egocentric; got '{}'", name));
 }
 
+ActionFrame ParseActionFrame(const std::string& name) {
+  if (name == "world") return ActionFrame::kWorld;
+  if (name == "heading") return ActionFrame::kHeading;
+  throw Error(fmt::format("action.frame must be one of world, heading; got '{}'", name));
+}
+
 AnnealForm ParseAnnealForm(const std::string& name) {
   if (name == "linear") return AnnealForm::kLinear;
   if (name == "literal") return AnnealForm::kLiteral;
@@ -51,6 +57,7 @@ void CheckNonNegative(double x, const std::string& key, const char* unit) {
 
 void DogfightActionConfig::Validate() const {
   CheckPositive(max_delta_speed_mps, "action.max_delta_speed_mps", "m/s (per tick)");
+  ParseActionFrame(frame);
   ThrowUnless(Finite(max_delta_yaw_rad) && max_delta_yaw_rad > 0 &&
                   max_delta_yaw_rad <= std::numbers::pi,
               "action.max_delta_yaw_rad must be in (0, π] rad (per tick), got {}",

@@ -27,6 +27,13 @@ enum class ObsFrame {
   kWorld,       // "world": both drones in world ENU (the thesis's 16 numbers)
   kEgocentric,  // "egocentric": the opponent relative to self in self's heading frame
 };
+/// The frame of the velocity part of the action, a[0..2] (config key action.frame).
+enum class ActionFrame {
+  kWorld,    // "world": world ENU (the thesis's headless mode)
+  kHeading,  // "heading": own heading frame (forward, left, up), turned into world ENU with
+             // the drone's yaw on every tick; with obs.frame = "egocentric" both the pursuit
+             // and the aim are then linear in what the policy sees
+};
 /// The annealing form of the generation-1 shaping reward (config key shaping.anneal).
 enum class AnnealForm {
   kLinear,   // "linear": α = clamp(1 − (t − t′) / l, 0, 1) — reaches 0 after l steps
@@ -35,6 +42,7 @@ enum class AnnealForm {
 
 ConeAxis ParseConeAxis(const std::string& name);      // throws Error naming the choices
 ObsFrame ParseObsFrame(const std::string& name);      // throws Error naming the choices
+ActionFrame ParseActionFrame(const std::string& name);  // throws Error naming the choices
 AnnealForm ParseAnnealForm(const std::string& name);  // throws Error naming the choices
 
 /// One row of the generational hyperparameter table ([[generations]]; row k = generation
@@ -65,8 +73,10 @@ std::vector<DogfightGeneration> ThesisGenerations();
 /// (section [action]). Thesis: "bounded velocity delta (±0.2 m/s) and bounded yaw delta
 /// (±5 degrees)" in headless mode.
 struct DogfightActionConfig {
-  // Per-tick change of each world-frame velocity set-point component: a[0..2] · this, m/s.
+  // Per-tick change of each velocity set-point component: a[0..2] · this, m/s, in `frame`.
   double max_delta_speed_mps = 0.2;
+  // The frame of a[0..2]: world | heading (ActionFrame). The thesis's headless mode is world.
+  std::string frame = "world";
   // Per-tick change of the yaw set-point: a[3] · this, rad (5° = 0.0872664626 rad).
   double max_delta_yaw_rad = 0.08726646259971647;
   // Cap on the velocity set-point's norm, m/s (scaled down along its direction when above).
@@ -84,6 +94,7 @@ struct DogfightActionConfig {
   template <class V>
   void Visit(V& v) {
     v("max_delta_speed_mps", max_delta_speed_mps);
+    v("frame", frame);
     v("max_delta_yaw_rad", max_delta_yaw_rad);
     v("max_speed_mps", max_speed_mps);
     v("repeat", repeat);

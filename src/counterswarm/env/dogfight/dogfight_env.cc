@@ -130,12 +130,15 @@ EnvSpec MakeEnvSpec(const DogfightConfig& config) {
        "", ""});
   spec.action = {kDogfightActionDim, std::vector<float>(kDogfightActionDim, -1.f),
                  std::vector<float>(kDogfightActionDim, 1.f), "1",
-                 fmt::format("velocity set-point += a[0..2] * {:g} m/s (world ENU), |v_sp| capped "
+                 fmt::format("velocity set-point += a[0..2] * {:g} m/s ({}), |v_sp| capped "
                              "at {:g} m/s; yaw set-point += a[3] * {:g} rad, wrapped (headless "
                              "velocity cascade). Components outside [-1, 1] are clipped; a "
                              "non-finite component is replaced by 0 and the action counted",
-                             config.action.max_delta_speed_mps, config.action.max_speed_mps,
-                             config.action.max_delta_yaw_rad)};
+                             config.action.max_delta_speed_mps,
+                             ParseActionFrame(config.action.frame) == ActionFrame::kHeading
+                                 ? "own heading frame: forward, left, up"
+                                 : "world ENU",
+                             config.action.max_speed_mps, config.action.max_delta_yaw_rad)};
   // One env step = one decision held for action.repeat ticks.
   spec.dt_s = config.tick_s() * config.action.repeat;
   spec.max_ticks = config.max_steps();
@@ -166,6 +169,7 @@ DogfightEnv::DogfightEnv(const DogfightConfig& config)
     : config_(config),
       cone_axis_(ParseConeAxis(config.cone_axis)),
       frame_(ParseObsFrame(config.obs.frame)),
+      action_frame_(ParseActionFrame(config.action.frame)),
       spec_(MakeEnvSpec(config)),
       // The world's own rng is never drawn from: all randomness comes from Reset's Rng.
       world_(ArenaScene(config), config.physics, /*seed=*/0) {
@@ -305,7 +309,14 @@ Termination DogfightEnv::Tick() {
   for (int i = 0; i < kNumAgents; ++i) {
     const std::array<double, kDogfightActionDim>& a = held_[i];
     Eigen::Vector3d& v = v_sp_[i];
-    for (int k = 0; k < 3; ++k) v[k] += a[k] * ac.max_delta_speed_mps;
+    Eigen::Vector3d dv(a[0], a[1], a[2]);
+    if (action_frame_ == ActionFrame::kHeading) {
+      const double yaw = math::YawOf(world_.state(i).q_WB);
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      dv = Eigen::Vector3d(c * a[0] - s * a[1], s * a[0] + c * a[1], a[2]);
+      if (!dv.allFinite()) dv.setZero();  // a drone whose state went non-finite this tick
+    }
+    v += dv * ac.max_delta_speed_mps;
     const double n2 = v.squaredNorm();
     if (n2 > ac.max_speed_mps * ac.max_speed_mps) v *= ac.max_speed_mps / std::sqrt(n2);
     yaw_sp_[i] = math::WrapAngle(yaw_sp_[i] + a[3] * ac.max_delta_yaw_rad);

@@ -23,7 +23,8 @@
 //   set-points: velocity 0, yaw = the spawn yaw.
 // Action (float32 × 4 per agent, each in [-1, 1]; values outside are clipped, a non-finite
 //   component is replaced by 0 and the agent's action counted in sanitized_actions()):
-//   v_sp += a[0..2] · action.max_delta_speed_mps (world ENU, m/s), then |v_sp| is capped at
+//   v_sp += a[0..2] · action.max_delta_speed_mps (world ENU, m/s; with action.frame =
+//   "heading" a[0..2] is (forward, left, up) of the drone's yaw that tick), then |v_sp| is capped at
 //   action.max_speed_mps (scaled along its direction); yaw_sp = wrap(yaw_sp + a[3] ·
 //   action.max_delta_yaw_rad) in (-π, π]. a = 0 keeps both set-points. One env step holds
 //   the action for action.repeat ticks (default 1), applying these deltas on every tick;
@@ -188,6 +189,7 @@ class DogfightEnv final : public Env {
   DogfightConfig config_;
   ConeAxis cone_axis_;
   ObsFrame frame_;
+  ActionFrame action_frame_;
   EnvSpec spec_;
   world::World world_;
   int max_ticks_ = 0;

@@ -270,6 +270,9 @@ LeagueSummary RunLeague(const LeagueConfig& config, const fs::path& out, bool re
                 "{} already holds a league; continue it with --resume or replace it with --force",
                 out.string());
   }
+  // Build one arena before the run directory exists: what only the env checks (an unknown
+  // airframe file, say) is then an error that leaves no half-made run behind.
+  { const DogfightEnv probe(config.env); }
   io::RunDir run(out, counterswarm::config::ToTomlString(config), command_line);
   const auto start = std::chrono::steady_clock::now();
   std::vector<PoolEntry> pool = resume ? ReadPool(out) : std::vector<PoolEntry>{};
