@@ -129,11 +129,30 @@ void RunEvalCommand(const EvalCli& o) {
                 std::isnan(r.evasive_range_m[i]) ? "-"
                                                  : fmt::format("{:.1f}", r.evasive_range_m[i]).c_str());
   }
+  // The succession: each generation against its predecessor, and the thesis's number, in
+  // the generation's own arena (the one it was trained in).
+  std::vector<int> generation(players.size(), 0);
+  for (size_t i = first_gen; i < players.size(); ++i) generation[i] = pool[i - first_gen].generation;
+  const auto succession = rl::league::RunSuccession(players, generation, past, c.env, t);
+  if (!succession.rows.empty()) {
+    std::printf("\nsuccession, each generation in its own arena (%d episodes per seat):\n",
+                t.episodes_per_pair);
+    std::printf("%-10s %-12s %6s %8s %18s %18s\n", "player", "predecessor", "arena", "score",
+                "vs predecessor", "vs past (thesis)");
+    for (const auto& w : succession.rows) {
+      std::printf("%-10s %-12s %6d %8.3f %18.3f %18.3f\n", w.player.c_str(), w.predecessor.c_str(),
+                  w.generation, w.score, w.vs_predecessor_win_rate, w.vs_past_win_rate);
+    }
+  }
   fs::create_directories(run / "eval");
-  io::AtomicWriteFile(run / "eval" / "tournament.json", r.ToJson().dump(2) + "\n");
+  nlohmann::json json = r.ToJson();
+  json["succession"] = succession.ToJson();
+  io::AtomicWriteFile(run / "eval" / "tournament.json", json.dump(2) + "\n");
   io::AtomicWriteFile(run / "eval" / "pairs.csv", r.PairsCsv());
   io::AtomicWriteFile(run / "eval" / "players.csv", players_csv);
-  std::printf("\nwrote %s/eval/{tournament.json,pairs.csv,players.csv}\n", run.c_str());
+  io::AtomicWriteFile(run / "eval" / "succession.csv", succession.Csv());
+  std::printf("\nwrote %s/eval/{tournament.json,pairs.csv,players.csv,succession.csv}\n",
+              run.c_str());
 }
 
 struct PlayCli {

@@ -418,6 +418,8 @@ if(TARGET cs_rl_ppo)
               --out-dir ${runs}/dogfight-eval --copy-from ${dogfight}
               --expect-file eval/tournament.json:json
               --expect-file "eval/pairs.csv:csv=trainee,trainer,episodes,wins,losses,draws"
+              --expect-output "^g2 +g1 +2 "
+              --expect-file "eval/succession.csv:csv=player,predecessor,generation,episodes,wins,losses,draws,interdictions,score"
               -- dogfight eval ${runs}/dogfight-eval --episodes 4)
   cs_cli_test(cli_dogfight_play --expect-output "^dogfight play: g2 \\(trainee\\) vs scripted"
               --out-dir ${runs}/dogfight-play --expect-file replays/episode_0001.json:replay=dogfight

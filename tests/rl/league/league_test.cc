@@ -167,6 +167,45 @@ TEST(Tournament, CountsEveryEpisodeRanksTheScriptedPilotAboveRandomAndIsSeeded) 
             std::string::npos);
 }
 
+TEST(Succession, PlaysEachGenerationAgainstItsPredecessorInItsOwnArena) {
+  // "g1" = a random actor, "g2" = the scripted pilot; generation 0 = the random actor.
+  env::dogfight::DogfightConfig env;
+  env.generations = env::dogfight::ThesisGenerations();
+  auto random = MakeRandomPlayer();
+  auto g1 = MakeRandomPlayer("g1");
+  auto g2 = MakeScriptedPlayer(env);
+  const std::vector<Player*> players = {random.get(), g1.get(), g2.get()};
+  const std::vector<int> generation = {0, 1, 2};
+  const std::vector<std::vector<int>> past = {{}, {0}, {0, 1}};
+  TournamentOptions o;
+  o.episodes_per_pair = 10;
+  o.generation = 5;  // ignored: every row plays in its own generation's arena
+  const SuccessionResult r = RunSuccession(players, generation, past, env, o);
+  ASSERT_EQ(r.rows.size(), 1u) << "only generation 2 has a predecessor";
+  const SuccessionRow& w = r.rows[0];
+  EXPECT_EQ(w.player, g2->name());
+  EXPECT_EQ(w.predecessor, "g1");
+  EXPECT_EQ(w.generation, 2);
+  EXPECT_EQ(w.wins + w.losses + w.draws, 20) << "both seats";
+  EXPECT_GT(w.score, 0.6) << "the scripted pilot beats a random actor";
+  EXPECT_GT(w.interdictions, 0);
+  EXPECT_GE(w.vs_past_win_rate, 0.0);
+  EXPECT_LE(w.vs_past_win_rate, 1.0);
+  EXPECT_NE(r.Csv().find("scripted,g1,2,10,"), std::string::npos) << r.Csv();
+  EXPECT_EQ(RunSuccession(players, generation, past, env, o).Csv(), r.Csv()) << "seeded";
+
+  // Generation 2's arena is what decides: there no drone can be interdicted.
+  env.generations[1].health = 1000000;
+  const SuccessionResult unkillable = RunSuccession(players, generation, past, env, o);
+  ASSERT_EQ(unkillable.rows.size(), 1u);
+  EXPECT_EQ(unkillable.rows[0].interdictions, 0);
+
+  EXPECT_NE(testing::ErrorOf([&] {
+              RunSuccession(players, {0, 1}, past, env, o);
+            }).find("one generation"),
+            std::string::npos);
+}
+
 // Test players: one that holds its set-points (hovers at its spawn) and one that
 // accelerates straight away from its opponent (world-frame observations: own position at
 // [0:3], the opponent's at [8:11], both on one scale).

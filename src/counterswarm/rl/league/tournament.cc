@@ -284,6 +284,85 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
   return r;
 }
 
+SuccessionResult RunSuccession(std::vector<Player*> players, const std::vector<int>& generation,
+                               const std::vector<std::vector<int>>& past,
+                               const env::dogfight::DogfightConfig& config,
+                               const TournamentOptions& o) {
+  const int np = static_cast<int>(players.size());
+  ThrowUnless(generation.size() == players.size() && past.size() == players.size(),
+              "succession: one generation and one past list per player");
+  ThrowUnless(o.episodes_per_pair >= 2 && o.episodes_per_pair % 2 == 0,
+              "--episodes must be a positive even number (half with swapped sides), got {}",
+              o.episodes_per_pair);
+  // Seeds apart from the tournament's (same i, j there): a different draw of spawns.
+  auto seed = [&](int i, int j, int arena) {
+    return HashCombine(HashCombine(o.seed, 0x5CC5'0000ull + static_cast<uint64_t>(arena)),
+                       static_cast<uint64_t>(i) * 1000003 + j);
+  };
+  SuccessionResult r;
+  for (int i = 0; i < np; ++i) {
+    const int n = generation[i];
+    if (n < 2) continue;
+    env::dogfight::DogfightConfig ec = config;
+    ec.generation = n;
+    const double per = o.episodes_per_pair;
+    double past_sum = 0;
+    for (int k : past[i]) past_sum += PlayMatch(*players[i], *players[k], ec, o.episodes_per_pair,
+                                                seed(i, k, n)).wins / per;
+    const double vs_past = past[i].empty() ? NAN : past_sum / static_cast<double>(past[i].size());
+    for (int j = 0; j < np; ++j) {
+      if (generation[j] != n - 1) continue;
+      const MatchStats ij = PlayMatch(*players[i], *players[j], ec, o.episodes_per_pair, seed(i, j, n));
+      const MatchStats ji = PlayMatch(*players[j], *players[i], ec, o.episodes_per_pair, seed(j, i, n));
+      SuccessionRow row;
+      row.player = players[i]->name();
+      row.predecessor = players[j]->name();
+      row.generation = n;
+      row.episodes = o.episodes_per_pair;
+      row.wins = ij.wins + ji.losses;
+      row.losses = ij.losses + ji.wins;
+      row.draws = ij.draws + ji.draws;
+      for (int c = 4; c < 7; ++c) row.interdictions += ij.cases[c] + ji.cases[c];
+      row.score = (row.wins + 0.5 * row.draws) / (2.0 * per);
+      row.vs_predecessor_win_rate = ij.wins / per;
+      row.vs_past_win_rate = vs_past;
+      r.rows.push_back(row);
+    }
+  }
+  return r;
+}
+
+std::string SuccessionResult::Csv() const {
+  std::string s =
+      "player,predecessor,generation,episodes,wins,losses,draws,interdictions,score,"
+      "vs_predecessor_win_rate,vs_past_win_rate\n";
+  for (const auto& w : rows) {
+    s += fmt::format("{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f}\n", w.player, w.predecessor,
+                     w.generation, w.episodes, w.wins, w.losses, w.draws, w.interdictions, w.score,
+                     w.vs_predecessor_win_rate, w.vs_past_win_rate);
+  }
+  return s;
+}
+
+nlohmann::json SuccessionResult::ToJson() const {
+  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& w : rows) {
+    a.push_back({{"player", w.player},
+                 {"predecessor", w.predecessor},
+                 {"generation", w.generation},
+                 {"episodes_per_seat", w.episodes},
+                 {"wins", w.wins},
+                 {"losses", w.losses},
+                 {"draws", w.draws},
+                 {"interdictions", w.interdictions},
+                 {"score", num(w.score)},
+                 {"vs_predecessor_win_rate", num(w.vs_predecessor_win_rate)},
+                 {"vs_past_win_rate", num(w.vs_past_win_rate)}});
+  }
+  return a;
+}
+
 nlohmann::json TournamentResult::ToJson() const {
   auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   nlohmann::json ps = nlohmann::json::array();

@@ -72,6 +72,38 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
                                const env::dogfight::DogfightConfig& env,
                                const TournamentOptions& options);
 
+/// The league's succession, each generation in its OWN arena (its table row), which the
+/// one-arena tournament cannot show: a generation trained with 3 health points is judged
+/// there in the last generation's arena (7). Per trainee of generation n ≥ 2:
+///  - head to head against each trainee of generation n−1, both seats, tournament rules;
+///  - the thesis's number measured where the thesis measured it (its training curves):
+///    the training-rule win rate in the trainee seat against an equal mix of `past[i]`.
+struct SuccessionRow {
+  std::string player, predecessor;
+  int generation = 0;                       // the arena's table row (= the player's)
+  int64_t episodes = 0;                     // per seat against the predecessor
+  int64_t wins = 0, losses = 0, draws = 0;  // over both seats, tournament rules
+  int64_t interdictions = 0;                // episodes of cases 5-7, both seats
+  double score = 0;                         // (wins + draws / 2) / (2 · episodes)
+  double vs_predecessor_win_rate = 0;       // trainee seat, training rules
+  double vs_past_win_rate = 0;              // trainee seat, training rules, mix of past[i]
+};
+struct SuccessionResult {
+  std::vector<SuccessionRow> rows;
+  /// One row per (player, predecessor): player,predecessor,generation,episodes,wins,losses,
+  /// draws,interdictions,score,vs_predecessor_win_rate,vs_past_win_rate.
+  std::string Csv() const;
+  nlohmann::json ToJson() const;
+};
+
+/// Plays the succession matches. `generation[i]` is player i's generation (0 for the random
+/// actor and the scripted pilot, which are never a row), `past[i]` as for RunTournament;
+/// options.generation is ignored (each row plays in its player's arena).
+SuccessionResult RunSuccession(std::vector<Player*> players, const std::vector<int>& generation,
+                               const std::vector<std::vector<int>>& past,
+                               const env::dogfight::DogfightConfig& env,
+                               const TournamentOptions& options);
+
 /// The outcome of one seeded match of `episodes` episodes (trainee a vs trainer b) and the
 /// interdiction geometry, for RunTournament and `dogfight play`.
 struct MatchStats {
