@@ -47,6 +47,19 @@ inline Eigen::Vector2d HeadingOf(const Eigen::Quaterniond& q) {
   return n > 1e-12 ? Eigen::Vector2d(h / n) : Eigen::Vector2d(1.0, 0.0);
 }
 
+/// World ENU vector v in the heading frame of `yaw` (x forward, y left, z up): the
+/// horizontal part turned by −yaw, z unchanged.
+inline Eigen::Vector3d WorldToHeading(double yaw, const Eigen::Vector3d& v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() + s * v.y(), -s * v.x() + c * v.y(), v.z()};
+}
+
+/// The inverse of WorldToHeading: a heading-frame vector in world ENU.
+inline Eigen::Vector3d HeadingToWorld(double yaw, const Eigen::Vector3d& v) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
 /// Quaternion from intrinsic Z-Y-X Euler angles (roll, pitch, yaw), rad.
 inline Eigen::Quaterniond QuatFromEuler(double roll, double pitch, double yaw) {
   double cr, sr, cp, sp, cy, sy;

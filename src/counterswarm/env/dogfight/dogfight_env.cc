@@ -311,9 +311,7 @@ Termination DogfightEnv::Tick() {
     Eigen::Vector3d& v = v_sp_[i];
     Eigen::Vector3d dv(a[0], a[1], a[2]);
     if (action_frame_ == ActionFrame::kHeading) {
-      const double yaw = math::YawOf(world_.state(i).q_WB);
-      const double c = std::cos(yaw), s = std::sin(yaw);
-      dv = Eigen::Vector3d(c * a[0] - s * a[1], s * a[0] + c * a[1], a[2]);
+      dv = math::HeadingToWorld(math::YawOf(world_.state(i).q_WB), dv);
       if (!dv.allFinite()) dv.setZero();  // a drone whose state went non-finite this tick
     }
     v += dv * ac.max_delta_speed_mps;
@@ -427,15 +425,10 @@ void DogfightEnv::WriteObservation(const ObsView& out) const {
       dst[0] = Clip(v.p.x() / h, -1, 1);
       dst[1] = Clip(v.p.y() / h, -1, 1);
       dst[2] = Clip((v.p.z() - zc) / zc, -1, 1);
-      if (heading_velocity) {
-        const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
-        dst[3] = Clip((c * v.v.x() + sn * v.v.y()) * inv_v, -vb, vb);
-        dst[4] = Clip((-sn * v.v.x() + c * v.v.y()) * inv_v, -vb, vb);
-      } else {
-        dst[3] = Clip(v.v.x() * inv_v, -vb, vb);
-        dst[4] = Clip(v.v.y() * inv_v, -vb, vb);
-      }
-      dst[5] = Clip(v.v.z() * inv_v, -vb, vb);
+      const Eigen::Vector3d vel = heading_velocity ? math::WorldToHeading(s.yaw, v.v) : v.v;
+      dst[3] = Clip(vel.x() * inv_v, -vb, vb);
+      dst[4] = Clip(vel.y() * inv_v, -vb, vb);
+      dst[5] = Clip(vel.z() * inv_v, -vb, vb);
       dst[6] = Clip(v.yaw / kPi, -1, 1);
       dst[7] = Clip(v.health, 0, 1);
     };
@@ -444,15 +437,15 @@ void DogfightEnv::WriteObservation(const ObsView& out) const {
       world_drone(opp, o, false);
     } else {
       world_drone(self, s, true);
-      const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
-      const Eigen::Vector3d dp = o.p - s.p;
+      const Eigen::Vector3d dp = math::WorldToHeading(s.yaw, o.p - s.p);
+      const Eigen::Vector3d ov = math::WorldToHeading(s.yaw, o.v);
       const double inv_rel = 1.0 / config_.obs.relative_scale_m;
-      opp[0] = Clip((c * dp.x() + sn * dp.y()) * inv_rel, -1, 1);
-      opp[1] = Clip((-sn * dp.x() + c * dp.y()) * inv_rel, -1, 1);
+      opp[0] = Clip(dp.x() * inv_rel, -1, 1);
+      opp[1] = Clip(dp.y() * inv_rel, -1, 1);
       opp[2] = Clip(dp.z() * inv_rel, -1, 1);
-      opp[3] = Clip((c * o.v.x() + sn * o.v.y()) * inv_v, -vb, vb);
-      opp[4] = Clip((-sn * o.v.x() + c * o.v.y()) * inv_v, -vb, vb);
-      opp[5] = Clip(o.v.z() * inv_v, -vb, vb);
+      opp[3] = Clip(ov.x() * inv_v, -vb, vb);
+      opp[4] = Clip(ov.y() * inv_v, -vb, vb);
+      opp[5] = Clip(ov.z() * inv_v, -vb, vb);
       opp[6] = Clip(std::isfinite(o.yaw - s.yaw) ? math::WrapAngle(o.yaw - s.yaw) / kPi : 0.0, -1, 1);
       opp[7] = Clip(o.health, 0, 1);
     }
