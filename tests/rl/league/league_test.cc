@@ -3,6 +3,7 @@
 #include "counterswarm/rl/league/league.h"
 
 #include <filesystem>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -86,6 +87,47 @@ TEST(League, TrainsGenerationsIntoAPoolAndResumesAfterTheFinishedOnes) {
   EXPECT_NE(testing::ErrorOf([&] { RunLeague(Tiny(2), out, false, "test", false); })
                 .find("already holds a league"),
             std::string::npos);
+}
+
+// The first metrics row's α of a league generation's metrics.csv.
+double FirstRowAlpha(const fs::path& metrics) {
+  std::istringstream in(io::ReadFile(metrics));
+  std::string header, row;
+  std::getline(in, header);
+  std::getline(in, row);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  const auto names = split(header), values = split(row);
+  for (size_t i = 0; i < names.size() && i < values.size(); ++i) {
+    if (names[i] == "alpha") return std::stod(values[i]);
+  }
+  ADD_FAILURE() << "no alpha column in " << metrics;
+  return NAN;
+}
+
+TEST(League, GenerationTwoInheritsAlphaOrStartsFromTheInitialOne) {
+  counterswarm::testing::TempDir dir;
+  RunLeague(Tiny(1), dir.path() / "a", false, "test", false);
+  fs::copy(dir.path() / "a", dir.path() / "b", fs::copy_options::recursive);
+  // The last α of generation 1 (in its policy file) is where generation 2 starts, unless
+  // it starts from sac.initial_alpha (given for generation 2 alone on --resume).
+  const auto g1 = sac::LearnerFromCheckpoint(
+      io::ReadCheckpoint(dir.path() / "a/generations/g1/policy.ckpt", "sac"), "g1");
+  const double g1_last = std::exp(g1->log_alpha());
+  LeagueConfig inherit = Tiny(2), reset = Tiny(2);
+  reset.league.inherit_alpha = false;
+  reset.sac.initial_alpha = 0.3;
+  ASSERT_GT(std::abs(g1_last - reset.sac.initial_alpha), 0.1);
+  RunLeague(inherit, dir.path() / "a", true, "test", false);
+  RunLeague(reset, dir.path() / "b", true, "test", false);
+  // The first row's mean α already includes a few dozen updates that lower it a little.
+  EXPECT_NEAR(FirstRowAlpha(dir.path() / "a/generations/g2/metrics.csv"), g1_last, 0.15 * g1_last);
+  EXPECT_NEAR(FirstRowAlpha(dir.path() / "b/generations/g2/metrics.csv"), reset.sac.initial_alpha,
+              0.15 * reset.sac.initial_alpha);
 }
 
 // A kill after the last checkpoint of a generation but before it was frozen: --resume

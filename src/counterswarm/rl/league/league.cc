@@ -316,6 +316,7 @@ LeagueSummary RunLeague(const LeagueConfig& config, const fs::path& out, bool re
         const std::string prev = TraineeName(n - 1, j, o.trainees);
         const io::Checkpoint ckpt = io::ReadCheckpoint(out / "generations" / prev / "policy.ckpt", "sac");
         sac.LoadNetworks(*sac::LearnerFromCheckpoint(ckpt, prev));
+        if (!o.inherit_alpha) sac.ResetAlpha();
       }
       std::vector<std::vector<Player*>> frozen(n);
       for (int g = 0; g < n; ++g) {

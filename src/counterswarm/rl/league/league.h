@@ -38,6 +38,9 @@ struct LeagueOptions {
   int trainees = 1;                           // k independent trainees per generation
   std::string opponent_sampling = "uniform";  // uniform | pfsp (opponent_sampler.h)
   bool opponent_deterministic = false;        // frozen opponents act tanh(μ) (else sample)
+  // Generation n >= 2 starts from n−1's networks and its entropy coefficient α (true), or
+  // from sac.initial_alpha (false: the exploration of a fresh start on inherited networks).
+  bool inherit_alpha = true;
   int64_t metrics_every_episodes = 100;       // a metrics row every this many episodes
   int64_t checkpoint_interval_env_steps = 200'000;  // periodic checkpoints (latest: every row)
   int env_threads = 1;                        // threads stepping the arenas
@@ -50,6 +53,7 @@ struct LeagueOptions {
     v("trainees", trainees);
     v("opponent_sampling", opponent_sampling);
     v("opponent_deterministic", opponent_deterministic);
+    v("inherit_alpha", inherit_alpha);
     v("metrics_every_episodes", metrics_every_episodes);
     v("checkpoint_interval_env_steps", checkpoint_interval_env_steps);
     v("env_threads", env_threads);

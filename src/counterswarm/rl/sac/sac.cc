@@ -303,6 +303,8 @@ void Sac::LoadNetworks(const fused::SacLearner& from) {
   learner_.RefreshCopies();
 }
 
+void Sac::ResetAlpha() { learner_.set_log_alpha(static_cast<float>(std::log(config_.initial_alpha))); }
+
 std::vector<std::pair<int64_t, env::EpisodeStats>> Sac::TakeFinishedEpisodes() {
   auto out = std::move(finished_);
   finished_.clear();

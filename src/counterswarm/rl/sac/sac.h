@@ -120,6 +120,8 @@ class Sac final : public Algorithm {
   /// states and the buffer stay fresh): a league generation from its predecessor. Throws
   /// Error when the network sizes differ.
   void LoadNetworks(const fused::SacLearner& from);
+  /// Sets α back to sac.initial_alpha (league.inherit_alpha = false).
+  void ResetAlpha();
 
   /// Deterministic (tanh μ) or sampled actions of n flat observations, in [−1, 1].
   void Act(std::span<const float> obs, int64_t n, bool deterministic, std::span<float> actions);
