@@ -2,7 +2,9 @@
 // bookkeeping and Elo, and the league's bad-input errors.
 #include "counterswarm/rl/league/league.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -89,24 +91,30 @@ TEST(League, TrainsGenerationsIntoAPoolAndResumesAfterTheFinishedOnes) {
             std::string::npos);
 }
 
-// The first metrics row's α of a league generation's metrics.csv.
-double FirstRowAlpha(const fs::path& metrics) {
+// Column `name` of a league generation's metrics.csv, one value per row.
+std::vector<double> Column(const fs::path& metrics, const std::string& name) {
   std::istringstream in(io::ReadFile(metrics));
-  std::string header, row;
-  std::getline(in, header);
-  std::getline(in, row);
   auto split = [](const std::string& line) {
     std::vector<std::string> out;
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
     return out;
   };
-  const auto names = split(header), values = split(row);
-  for (size_t i = 0; i < names.size() && i < values.size(); ++i) {
-    if (names[i] == "alpha") return std::stod(values[i]);
+  std::string line;
+  std::getline(in, line);
+  const auto names = split(line);
+  const auto at = std::find(names.begin(), names.end(), name);
+  EXPECT_NE(at, names.end()) << "no column " << name << " in " << metrics;
+  std::vector<double> values;
+  while (at != names.end() && std::getline(in, line)) {
+    const auto row = split(line);
+    values.push_back(std::stod(row.at(at - names.begin())));
   }
-  ADD_FAILURE() << "no alpha column in " << metrics;
-  return NAN;
+  return values;
+}
+double FirstRowAlpha(const fs::path& metrics) {
+  const auto alpha = Column(metrics, "alpha");
+  return alpha.empty() ? NAN : alpha[0];
 }
 
 TEST(League, GenerationTwoInheritsAlphaOrStartsFromTheInitialOne) {
@@ -128,6 +136,23 @@ TEST(League, GenerationTwoInheritsAlphaOrStartsFromTheInitialOne) {
   EXPECT_NEAR(FirstRowAlpha(dir.path() / "a/generations/g2/metrics.csv"), g1_last, 0.15 * g1_last);
   EXPECT_NEAR(FirstRowAlpha(dir.path() / "b/generations/g2/metrics.csv"), reset.sac.initial_alpha,
               0.15 * reset.sac.initial_alpha);
+}
+
+TEST(League, TheScriptedPilotJoinsGenerationZeroOnlyWhenAsked) {
+  counterswarm::testing::TempDir dir;
+  LeagueConfig with = Tiny(1);
+  with.league.scripted_opponent = true;
+  RunLeague(with, dir.path() / "with", false, "test", false);
+  RunLeague(Tiny(1), dir.path() / "without", false, "test", false);
+  auto sum = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); };
+  const fs::path g1 = "generations/g1/metrics.csv";
+  const double episodes = sum(Column(dir.path() / "with" / g1, "row_episodes"));
+  const double scripted = sum(Column(dir.path() / "with" / g1, "scripted_episodes"));
+  ASSERT_GE(episodes, 10);
+  // Generation 1's only opponents are generation 0's: random or scripted, equally often.
+  EXPECT_GT(scripted, 0.2 * episodes);
+  EXPECT_LT(scripted, 0.8 * episodes);
+  EXPECT_EQ(sum(Column(dir.path() / "without" / g1, "scripted_episodes")), 0.0);
 }
 
 // A kill after the last checkpoint of a generation but before it was frozen: --resume

@@ -83,8 +83,8 @@ class GenerationTraining final : public Algorithm {
 
   std::vector<std::string> MetricColumns() const override {
     std::vector<std::string> c = sac_->MetricColumns();
-    c.insert(c.end(), {"generation", "opponent_generation", "row_episodes", "confrontations",
-                       "confrontation_win_rate"});
+    c.insert(c.end(), {"generation", "opponent_generation", "row_episodes", "scripted_episodes",
+                       "confrontations", "confrontation_win_rate"});
     for (const char* k : kCaseColumns) c.push_back(k);
     return c;
   }
@@ -93,7 +93,7 @@ class GenerationTraining final : public Algorithm {
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t env0 = sac_->env_steps(), agent0 = sac_->agent_steps();
     std::array<int64_t, 7> cases{};
-    int64_t episodes = 0, confrontations = 0, confrontation_wins = 0;
+    int64_t episodes = 0, confrontations = 0, confrontation_wins = 0, scripted = 0;
     double opponent_sum = 0;
     const int64_t total = options_.steps_per_generation;
     while (episodes < options_.metrics_every_episodes && sac_->env_steps() < total) {
@@ -108,6 +108,7 @@ class GenerationTraining final : public Algorithm {
         confrontations += confrontation;
         confrontation_wins += confrontation && ep.win;
         opponent_sum += opponent_[ep.env].generation;
+        scripted += opponent_[ep.env].player->name() == "scripted";
         sampler_.Record(opponent_[ep.env].generation, !ep.win);
         Draw(ep.env);
         ++episodes;
@@ -123,6 +124,7 @@ class GenerationTraining final : public Algorithm {
     row->Set("generation", generation_);
     row->Set("opponent_generation", episodes > 0 ? opponent_sum / episodes : NAN);
     row->Set("row_episodes", static_cast<double>(episodes));
+    row->Set("scripted_episodes", static_cast<double>(scripted));
     row->Set("confrontations", static_cast<double>(confrontations));
     row->Set("confrontation_win_rate",
              confrontations > 0 ? static_cast<double>(confrontation_wins) / confrontations : NAN);
@@ -322,6 +324,10 @@ LeagueSummary RunLeague(const LeagueConfig& config, const fs::path& out, bool re
       for (int g = 0; g < n; ++g) {
         for (auto& p : players[g]) frozen[g].push_back(p.get());
       }
+      // In this generation's arena (its cone), so it lives beside the training below.
+      const std::unique_ptr<Player> scripted =
+          o.scripted_opponent ? MakeScriptedPlayer(ec) : nullptr;
+      if (scripted) frozen[0].push_back(scripted.get());
       GenerationTraining algo(&sac, n, o, std::move(frozen), seed);
       TrainerOptions t;
       t.label = fmt::format("dogfight {}", name);

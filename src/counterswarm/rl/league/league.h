@@ -41,6 +41,9 @@ struct LeagueOptions {
   // Generation n >= 2 starts from n−1's networks and its entropy coefficient α (true), or
   // from sac.initial_alpha (false: the exploration of a fresh start on inherited networks).
   bool inherit_alpha = true;
+  // Beyond the thesis: the scripted pilot (baselines/) joins generation 0 beside the random
+  // actor as a training opponent (generation 0 is then either, equally often).
+  bool scripted_opponent = false;
   int64_t metrics_every_episodes = 100;       // a metrics row every this many episodes
   int64_t checkpoint_interval_env_steps = 200'000;  // periodic checkpoints (latest: every row)
   int env_threads = 1;                        // threads stepping the arenas
@@ -54,6 +57,7 @@ struct LeagueOptions {
     v("opponent_sampling", opponent_sampling);
     v("opponent_deterministic", opponent_deterministic);
     v("inherit_alpha", inherit_alpha);
+    v("scripted_opponent", scripted_opponent);
     v("metrics_every_episodes", metrics_every_episodes);
     v("checkpoint_interval_env_steps", checkpoint_interval_env_steps);
     v("env_threads", env_threads);
