@@ -71,6 +71,7 @@ struct EvalCli {
   int64_t seed = 1;
   int generation = 0;
   bool scripted = true;
+  bool sampled = false;
 };
 
 void RunEvalCommand(const EvalCli& o) {
@@ -87,8 +88,10 @@ void RunEvalCommand(const EvalCli& o) {
   const int first_gen = static_cast<int>(owned.size());
   int last_generation = 1;
   for (const auto& p : pool) {
-    // Deterministic (tanh μ) actions: the tournament measures each policy, not its noise.
-    owned.push_back(rl::league::LoadActorPlayer(run / p.policy, od, spec.action.dim, true, p.name));
+    // Deterministic (tanh μ) actions: the tournament measures each policy, not its noise;
+    // --sampled plays them as training's opponents do.
+    owned.push_back(
+        rl::league::LoadActorPlayer(run / p.policy, od, spec.action.dim, !o.sampled, p.name));
     last_generation = std::max(last_generation, p.generation);
   }
   std::vector<rl::league::Player*> players;
@@ -105,8 +108,10 @@ void RunEvalCommand(const EvalCli& o) {
   t.episodes_per_pair = o.episodes;
   t.seed = static_cast<uint64_t>(o.seed);
   t.generation = o.generation > 0 ? o.generation : last_generation;
-  std::printf("dogfight eval: %zu players, %d episodes per ordered pair, arena of generation %d\n",
-              players.size(), t.episodes_per_pair, t.generation);
+  std::printf("dogfight eval: %zu players, %d episodes per ordered pair, arena of generation %d, "
+              "%s actions\n",
+              players.size(), t.episodes_per_pair, t.generation,
+              o.sampled ? "sampled" : "deterministic");
   const auto r = rl::league::RunTournament(players, past, c.env, t);
   std::printf("\n%-10s %8s %17s %8s %14s %6s %13s %10s\n", "player", "elo", "elo 95%", "score",
               "vs past (thesis)", "kills", "from behind", "evasive m");
@@ -144,15 +149,17 @@ void RunEvalCommand(const EvalCli& o) {
                   w.generation, w.score, w.vs_predecessor_win_rate, w.vs_past_win_rate);
     }
   }
-  fs::create_directories(run / "eval");
+  const std::string folder = o.sampled ? "eval_sampled" : "eval";
+  const fs::path dir = run / folder;
+  fs::create_directories(dir);
   nlohmann::json json = r.ToJson();
   json["succession"] = succession.ToJson();
-  io::AtomicWriteFile(run / "eval" / "tournament.json", json.dump(2) + "\n");
-  io::AtomicWriteFile(run / "eval" / "pairs.csv", r.PairsCsv());
-  io::AtomicWriteFile(run / "eval" / "players.csv", players_csv);
-  io::AtomicWriteFile(run / "eval" / "succession.csv", succession.Csv());
-  std::printf("\nwrote %s/eval/{tournament.json,pairs.csv,players.csv,succession.csv}\n",
-              run.c_str());
+  io::AtomicWriteFile(dir / "tournament.json", json.dump(2) + "\n");
+  io::AtomicWriteFile(dir / "pairs.csv", r.PairsCsv());
+  io::AtomicWriteFile(dir / "players.csv", players_csv);
+  io::AtomicWriteFile(dir / "succession.csv", succession.Csv());
+  std::printf("\nwrote %s/%s/{tournament.json,pairs.csv,players.csv,succession.csv}\n",
+              run.c_str(), folder.c_str());
 }
 
 struct PlayCli {
@@ -240,6 +247,8 @@ RegisterCommand eval_command("dogfight", "eval",
       ->check(IntegerIn(1, 1000))
       ->default_str("the last trained generation");
   cmd.add_flag("!--no-scripted", o->scripted, "leave the scripted pilot out");
+  cmd.add_flag("--sampled", o->sampled, "generations sample their actions, as the opponents of "
+               "training do (default: tanh of the mean); writes RUN/eval_sampled/");
   cmd.callback([o] { RunEvalCommand(*o); });
 });
 

@@ -421,10 +421,16 @@ if(TARGET cs_rl_ppo)
               --expect-output "^g2 +g1 +2 "
               --expect-file "eval/succession.csv:csv=player,predecessor,generation,episodes,wins,losses,draws,interdictions,score"
               -- dogfight eval ${runs}/dogfight-eval --episodes 4)
+  cs_cli_test(cli_dogfight_eval_sampled --expect-output "^dogfight eval: 4 players, 2 episodes per ordered pair, arena of generation 2, sampled actions"
+              --out-dir ${runs}/dogfight-eval-sampled --copy-from ${dogfight}
+              --expect-file "eval_sampled/succession.csv:csv=player,predecessor,generation"
+              --expect-no-file "eval/*"
+              -- dogfight eval ${runs}/dogfight-eval-sampled --episodes 2 --sampled)
   cs_cli_test(cli_dogfight_play --expect-output "^dogfight play: g2 \\(trainee\\) vs scripted"
               --out-dir ${runs}/dogfight-play --expect-file replays/episode_0001.json:replay=dogfight
               -- dogfight play g2 scripted --run ${dogfight} --episodes 2 --out ${runs}/dogfight-play)
-  set_tests_properties(cli_dogfight_eval cli_dogfight_play PROPERTIES FIXTURES_REQUIRED dogfight_run)
+  set_tests_properties(cli_dogfight_eval cli_dogfight_eval_sampled cli_dogfight_play
+                       PROPERTIES FIXTURES_REQUIRED dogfight_run)
   cs_cli_test(cli_dogfight_bad_delta ${bad} --expect-stderr "^counterswarm: error: .*league.delta must be in \\[0, 1\\]"
               --out-dir ${runs}/dogfight-bad --expect-no-file "*"
               -- dogfight train --set league.delta=2 --out ${runs}/dogfight-bad)
