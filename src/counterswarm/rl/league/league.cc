@@ -324,7 +324,7 @@ LeagueSummary RunLeague(const LeagueConfig& config, const fs::path& out, bool re
       for (int g = 0; g < n; ++g) {
         for (auto& p : players[g]) frozen[g].push_back(p.get());
       }
-      // In this generation's arena (its cone), so it lives beside the training below.
+      // Flies in this generation's arena; declared here so that it outlives `algo`.
       const std::unique_ptr<Player> scripted =
           o.scripted_opponent ? MakeScriptedPlayer(ec) : nullptr;
       if (scripted) frozen[0].push_back(scripted.get());
