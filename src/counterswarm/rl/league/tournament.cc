@@ -284,6 +284,13 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
   return r;
 }
 
+namespace {
+
+// A finite number, or null (JSON has no NaN).
+nlohmann::json Num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
+
+}  // namespace
+
 SuccessionResult RunSuccession(std::vector<Player*> players, const std::vector<int>& generation,
                                const std::vector<std::vector<int>>& past,
                                const env::dogfight::DogfightConfig& config,
@@ -345,7 +352,6 @@ std::string SuccessionResult::Csv() const {
 }
 
 nlohmann::json SuccessionResult::ToJson() const {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   nlohmann::json a = nlohmann::json::array();
   for (const auto& w : rows) {
     a.push_back({{"player", w.player},
@@ -356,27 +362,26 @@ nlohmann::json SuccessionResult::ToJson() const {
                  {"losses", w.losses},
                  {"draws", w.draws},
                  {"interdictions", w.interdictions},
-                 {"score", num(w.score)},
-                 {"vs_predecessor_win_rate", num(w.vs_predecessor_win_rate)},
-                 {"vs_past_win_rate", num(w.vs_past_win_rate)}});
+                 {"score", Num(w.score)},
+                 {"vs_predecessor_win_rate", Num(w.vs_predecessor_win_rate)},
+                 {"vs_past_win_rate", Num(w.vs_past_win_rate)}});
   }
   return a;
 }
 
 nlohmann::json TournamentResult::ToJson() const {
-  auto num = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); };
   nlohmann::json ps = nlohmann::json::array();
   for (size_t i = 0; i < players.size(); ++i) {
     ps.push_back({{"name", players[i]},
-                  {"elo", num(elo[i])},
-                  {"elo_95", {num(elo_low[i]), num(elo_high[i])}},
-                  {"vs_past_win_rate", num(vs_past_win_rate[i])},
+                  {"elo", Num(elo[i])},
+                  {"elo_95", {Num(elo_low[i]), Num(elo_high[i])}},
+                  {"vs_past_win_rate", Num(vs_past_win_rate[i])},
                   {"kills", kills[i]},
-                  {"kills_from_behind", num(kills_from_behind[i])},
-                  {"kill_separation_m", num(kill_separation_m[i])},
-                  {"episode_length_ticks", num(episode_length[i])},
+                  {"kills_from_behind", Num(kills_from_behind[i])},
+                  {"kill_separation_m", Num(kill_separation_m[i])},
+                  {"episode_length_ticks", Num(episode_length[i])},
                   {"evasions", evasions[i]},
-                  {"evasive_range_m", num(evasive_range_m[i])}});
+                  {"evasive_range_m", Num(evasive_range_m[i])}});
   }
   return {{"players", ps}, {"wins", wins}, {"losses", losses}, {"draws", draws}};
 }
