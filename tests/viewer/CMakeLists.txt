@@ -29,4 +29,4 @@ endif()
 add_test(NAME viewer_browser
          COMMAND ${CS_NODE} --test --test-concurrency=1 ${here}/report_browser.test.mjs)
 set_tests_properties(viewer_browser PROPERTIES TIMEOUT 240 ENVIRONMENT
-  "COUNTERSWARM=$<TARGET_FILE:counterswarm>;CS_CHROMIUM=${CS_CHROMIUM};CS_PLAYWRIGHT=${CMAKE_SOURCE_DIR}/viewer/node_modules/playwright-core/index.mjs;CS_TEST_DIR=${CMAKE_BINARY_DIR}/test-runs/viewer;CS_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/viewer;CS_HAVE_TORCH=${torch};CS_LEAGUE_SAMPLE=${CMAKE_SOURCE_DIR}/bench/results/dogfight-league-400k")
+  "COUNTERSWARM=$<TARGET_FILE:counterswarm>;CS_CHROMIUM=${CS_CHROMIUM};CS_PLAYWRIGHT=${CMAKE_SOURCE_DIR}/viewer/node_modules/playwright-core/index.mjs;CS_TEST_DIR=${CMAKE_BINARY_DIR}/test-runs/viewer;CS_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/viewer;CS_HAVE_TORCH=${torch};CS_LEAGUE_SAMPLE=${CMAKE_SOURCE_DIR}/bench/results/dogfight-league-ego/seed1-zen3")

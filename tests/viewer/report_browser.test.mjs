@@ -16,7 +16,7 @@ const BIN = process.env.COUNTERSWARM;
 const WORK = process.env.CS_TEST_DIR;
 const ART = process.env.CS_ARTIFACTS;
 const TORCH = process.env.CS_HAVE_TORCH === "1";
-const LEAGUE = process.env.CS_LEAGUE_SAMPLE; // bench/results/dogfight-league-400k
+const LEAGUE = process.env.CS_LEAGUE_SAMPLE; // bench/results/dogfight-league-ego/seed1-zen3 (it has a succession table)
 for (const [k, v] of Object.entries({ COUNTERSWARM: BIN, CS_TEST_DIR: WORK, CS_ARTIFACTS: ART, CS_PLAYWRIGHT: process.env.CS_PLAYWRIGHT })) {
   assert.ok(v, `${k} must be set (tests/viewer/CMakeLists.txt sets it)`);
 }
@@ -458,10 +458,31 @@ test("league: Elo table and tournament heat map", { skip: !LEAGUE && "no league 
   const w = t.wins[1][0], l = t.losses[1][0], dr = t.draws[1][0];
   const score = Number(await page.locator(".cs-heatmap tr").nth(2).locator("td").nth(0).getAttribute("data-score"));
   assert.ok(Math.abs(score - (w + dr / 2) / (w + l + dr)) < 1e-12);
+  // Succession: one row per generation from 2 on, with the file's score and counts.
+  assert.ok(t.succession.length > 0, "the sample has a succession table");
+  const succ = page.locator(".cs-succession tr");
+  assert.equal(await succ.count(), t.succession.length + 1);
+  for (let i = 0; i < t.succession.length; i++) {
+    const r = t.succession[i], cells = succ.nth(i + 1).locator("td");
+    assert.equal(await cells.nth(0).textContent(), r.player);
+    assert.equal(await cells.nth(1).textContent(), r.predecessor);
+    assert.equal(Number(await succ.nth(i + 1).getAttribute("data-score")), r.score);
+    assert.equal(await cells.nth(4).textContent(), `${r.wins} / ${r.losses} / ${r.draws}`);
+  }
   // One series per generation.
   const charts = await page.evaluate(() => window.__cs.charts.map((c) => c.info));
   assert.equal(charts[0].series, readdirSync(d).filter((x) => /^g\d+$/.test(x)).length);
   await page.close();
+  // A succession row with a non-number: a message naming the field; the Elo table stays.
+  t.succession[0].score = "0.59";
+  writeFileSync(join(d, "eval", "tournament.json"), JSON.stringify(t));
+  report([d]);
+  const bad = await open(join(d, "report.html"));
+  assert.deepEqual(bad.errors, []);
+  assert.match(await bad.page.locator(".cs-error").first().textContent(), /succession\[0\]\.score must be a number, got "0\.59"/);
+  assert.equal(await bad.page.locator(".cs-elo tr").count(), n + 1);
+  assert.equal(await bad.page.locator(".cs-succession").count(), 0);
+  await bad.page.close();
 });
 
 test("compare leagues: one series per league (its last generation), or one per generation", { skip: !LEAGUE && "no league sample" }, async () => {

@@ -63,6 +63,21 @@ export interface Tournament {
   wins: number[][];
   losses: number[][];
   draws: number[][];
+  /** Each generation against its predecessor in its own arena (docs/league.md); absent before `dogfight eval` wrote it. */
+  succession?: SuccessionRow[];
+}
+export interface SuccessionRow {
+  player: string;
+  predecessor: string;
+  generation: number;
+  episodes_per_seat: number;
+  wins: number;
+  losses: number;
+  draws: number;
+  interdictions: number;
+  score: number;
+  vs_predecessor_win_rate: number;
+  vs_past_win_rate: number;
 }
 
 /** Checks the report object's format and version; throws DataError naming what is wrong. */

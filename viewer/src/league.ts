@@ -1,6 +1,7 @@
 // Self-play league (docs/league.md): the tournament's win-rate matrix as a heat map (row
-// player's score against the column player: (wins + draws / 2) / games) and the Elo table.
-import { RunData, Tournament } from "./data";
+// player's score against the column player: (wins + draws / 2) / games), the Elo table and
+// the succession table (each generation against its predecessor in its own arena).
+import { RunData, SuccessionRow, Tournament } from "./data";
 
 function el<K extends keyof HTMLElementTagNameMap>(tag: K, cls = "", text = ""): HTMLElementTagNameMap[K] {
   const e = document.createElement(tag);
@@ -70,4 +71,39 @@ export function leagueSection(run: RunData, parent: HTMLElement) {
     heat.append(tr);
   }
   sec.append(el("h4", "", "Tournament: score of the row player against the column player"), heat);
+  if (t.succession !== undefined) successionTable(t.succession, sec);
+}
+
+const SUCCESSION_NUMBERS = ["generation", "episodes_per_seat", "wins", "losses", "draws", "interdictions",
+  "score", "vs_predecessor_win_rate", "vs_past_win_rate"] as const;
+
+/** One row per generation n ≥ 2: its score against generation n − 1 over both seats, with
+ *  the score's standard error, and its training-rule win rates, all in table row n's arena. */
+function successionTable(rows: unknown, sec: HTMLElement) {
+  if (!Array.isArray(rows)) throw new Error("eval/tournament.json: succession must be an array of rows (one per generation from 2 on)");
+  const table = el("table", "cs-table cs-succession");
+  table.append(Object.assign(el("tr"), {
+    innerHTML: "<th>generation</th><th>vs</th><th>score</th><th>± s.e.</th><th>wins / losses / draws</th>" +
+      "<th>vs predecessor, trainee seat</th><th>vs past, own arena</th>",
+  }));
+  rows.forEach((r: SuccessionRow, i) => {
+    for (const k of SUCCESSION_NUMBERS) {
+      if (typeof r?.[k] !== "number" || !Number.isFinite(r[k])) {
+        throw new Error(`eval/tournament.json: succession[${i}].${k} must be a number, got ${JSON.stringify(r?.[k])}`);
+      }
+    }
+    const games = r.wins + r.losses + r.draws;
+    // A score's standard error over `games` episodes, each worth 1, ½ or 0.
+    const mean2 = games ? (r.wins + 0.25 * r.draws) / games : NaN;
+    const se = games > 1 ? Math.sqrt(Math.max(0, mean2 - r.score * r.score) / (games - 1)) : NaN;
+    const tr = el("tr");
+    tr.dataset.score = String(r.score);
+    tr.append(el("td", "", String(r.player)), el("td", "", String(r.predecessor)),
+      el("td", "cs-num", r.score.toFixed(3)), el("td", "cs-num", Number.isFinite(se) ? se.toFixed(3) : "—"),
+      el("td", "cs-num", `${r.wins} / ${r.losses} / ${r.draws}`),
+      el("td", "cs-num", `${(100 * r.vs_predecessor_win_rate).toFixed(1)} %`),
+      el("td", "cs-num", `${(100 * r.vs_past_win_rate).toFixed(1)} %`));
+    table.append(tr);
+  });
+  sec.append(el("h4", "", "Succession: each generation against its predecessor, in its own arena"), table);
 }
