@@ -455,6 +455,13 @@ test("league: Elo table and tournament heat map", { skip: !LEAGUE && "no league 
   assert.equal(await page.locator(".cs-heatmap td.cs-heat").count(), n * n);
   assert.equal(await page.locator(".cs-elo tr").count(), n + 1);
   assert.equal(await page.locator(".cs-elo tr").nth(1).locator("td").first().textContent(), "scripted");
+  // The best player's score against the field and kills equal players.csv's.
+  const players = readFileSync(join(d, "eval", "players.csv"), "utf8").trim().split("\n").map((l) => l.split(","));
+  const col = (name) => players[0].indexOf(name);
+  const best = players.find((r) => r[0] === "scripted");
+  const bestRow = page.locator(".cs-elo tr").nth(1);
+  assert.ok(Math.abs(Number(await bestRow.getAttribute("data-score")) - Number(best[col("score")])) < 1e-4);
+  assert.equal(await bestRow.locator("td").nth(5).textContent(), best[col("kills")]);
   const w = t.wins[1][0], l = t.losses[1][0], dr = t.draws[1][0];
   const score = Number(await page.locator(".cs-heatmap tr").nth(2).locator("td").nth(0).getAttribute("data-score"));
   assert.ok(Math.abs(score - (w + dr / 2) / (w + l + dr)) < 1e-12);

@@ -59,12 +59,24 @@ export interface ReportData {
   runs: RunData[];
 }
 export interface Tournament {
-  players: { name: string; elo: number; elo_95?: [number, number]; score?: number; vs_past_win_rate?: number | null }[];
+  players: TournamentPlayer[];
   wins: number[][];
   losses: number[][];
   draws: number[][];
   /** Each generation against its predecessor in its own arena (docs/league.md); absent before `dogfight eval` wrote it. */
   succession?: SuccessionRow[];
+}
+/** A player's rating and behaviour over the tournament (docs/league.md, players.csv). */
+export interface TournamentPlayer {
+  name: string;
+  elo: number;
+  elo_95?: [number, number];
+  vs_past_win_rate?: number | null;
+  kills?: number;
+  kills_from_behind?: number;
+  kill_separation_m?: number;
+  evasive_range_m?: number;
+  episode_length_ticks?: number;
 }
 export interface SuccessionRow {
   player: string;

@@ -38,18 +38,44 @@ export function leagueSection(run: RunData, parent: HTMLElement) {
   if (!ok(t.wins) || !ok(t.losses) || !ok(t.draws)) {
     throw new Error(`eval/tournament.json: wins, losses and draws must be ${n} × ${n} matrices (one row and column per player)`);
   }
-  // Elo table, best first.
+  // Elo table, best first, with each player's score against the field (both seats, as
+  // players.csv) and its behaviour (the tactics metrics of docs/league.md).
+  const score = t.players.map((_, i) => {
+    let w = 0, d = 0, games = 0;
+    for (let j = 0; j < n; j++) {
+      if (i === j) continue;
+      w += t.wins[i][j] + t.losses[j][i];
+      d += t.draws[i][j] + t.draws[j][i];
+      games += t.wins[i][j] + t.losses[i][j] + t.draws[i][j] + t.wins[j][i] + t.losses[j][i] + t.draws[j][i];
+    }
+    return games ? (w + 0.5 * d) / games : NaN;
+  });
+  const fixed = (v: unknown, digits: number, unit = "") => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) + unit : "—");
   const elo = el("table", "cs-table cs-elo");
-  elo.append(Object.assign(el("tr"), { innerHTML: "<th>player</th><th>Elo</th><th>95 %</th><th>score</th><th>vs past</th>" }));
-  for (const p of [...t.players].sort((a, b) => b.elo - a.elo)) {
+  elo.append(Object.assign(el("tr"), {
+    innerHTML: "<th>player</th><th>Elo</th><th>95 %</th><th>score vs field</th><th>vs past</th><th>kills</th>" +
+      "<th>from behind</th><th>kill range</th><th>evasive range</th><th>episode length</th>",
+  }));
+  const order = t.players.map((_, i) => i).sort((a, b) => t.players[b].elo - t.players[a].elo);
+  for (const i of order) {
+    const p = t.players[i];
     const tr = el("tr");
     tr.append(el("td", "", p.name), el("td", "cs-num", p.elo.toFixed(0)),
       el("td", "cs-num", p.elo_95 ? `${p.elo_95[0].toFixed(0)} … ${p.elo_95[1].toFixed(0)}` : "—"),
-      el("td", "cs-num", p.score !== undefined ? p.score.toFixed(3) : "—"),
-      el("td", "cs-num", typeof p.vs_past_win_rate === "number" ? `${(100 * p.vs_past_win_rate).toFixed(1)} %` : "—"));
+      el("td", "cs-num", fixed(score[i], 3)),
+      el("td", "cs-num", typeof p.vs_past_win_rate === "number" ? `${(100 * p.vs_past_win_rate).toFixed(1)} %` : "—"),
+      el("td", "cs-num", fixed(p.kills, 0)),
+      el("td", "cs-num", typeof p.kills_from_behind === "number" ? `${(100 * p.kills_from_behind).toFixed(0)} %` : "—"),
+      el("td", "cs-num", fixed(p.kill_separation_m, 1, " m")),
+      el("td", "cs-num", fixed(p.evasive_range_m, 1, " m")),
+      el("td", "cs-num", fixed(p.episode_length_ticks, 0)));
+    tr.dataset.score = String(score[i]);
     elo.append(tr);
   }
-  sec.append(el("h4", "", "Elo (random = 0)"), elo);
+  sec.append(el("h4", "", "Elo (random = 0), score against the field over both seats, and behaviour"), elo);
+  sec.append(el("p", "cs-note", "kills: its interdictions; from behind: the share made while the victim's heading " +
+    "pointed away from it; kill range: the mean separation at them; evasive range: the mean separation at which it " +
+    "starts to evade (— when it never retreats); episode length in ticks (docs/league.md)."));
   // Heat map.
   const heat = el("table", "cs-heatmap");
   const head = el("tr");
