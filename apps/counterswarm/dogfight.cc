@@ -117,15 +117,8 @@ void RunEvalCommand(const EvalCli& o) {
               "vs past (thesis)", "kills", "from behind", "evasive m");
   const std::string players_csv = r.PlayersCsv();
   for (size_t i = 0; i < players.size(); ++i) {
-    double w = 0, d = 0, n = 0;
-    for (size_t j = 0; j < players.size(); ++j) {
-      if (i == j) continue;
-      w += r.wins[i][j] + r.losses[j][i];
-      d += r.draws[i][j] + r.draws[j][i];
-      n += 2.0 * t.episodes_per_pair;
-    }
     std::printf("%-10s %8.0f %8.0f..%-8.0f %8.3f %14s %6lld %13s %10s\n", r.players[i].c_str(), r.elo[i],
-                r.elo_low[i], r.elo_high[i], (w + 0.5 * d) / n,
+                r.elo_low[i], r.elo_high[i], r.score[i],
                 std::isnan(r.vs_past_win_rate[i]) ? "-"
                                                   : fmt::format("{:.3f}", r.vs_past_win_rate[i]).c_str(),
                 static_cast<long long>(r.kills[i]),

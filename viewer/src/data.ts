@@ -71,6 +71,8 @@ export interface TournamentPlayer {
   name: string;
   elo: number;
   elo_95?: [number, number];
+  /** Mean game score against the field over both seats (win 1, draw ½). */
+  score?: number | null;
   vs_past_win_rate?: number | null;
   kills?: number;
   kills_from_behind?: number;

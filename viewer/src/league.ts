@@ -38,18 +38,8 @@ export function leagueSection(run: RunData, parent: HTMLElement) {
   if (!ok(t.wins) || !ok(t.losses) || !ok(t.draws)) {
     throw new Error(`eval/tournament.json: wins, losses and draws must be ${n} × ${n} matrices (one row and column per player)`);
   }
-  // Elo table, best first, with each player's score against the field (both seats, as
-  // players.csv) and its behaviour (the tactics metrics of docs/league.md).
-  const score = t.players.map((_, i) => {
-    let w = 0, d = 0, games = 0;
-    for (let j = 0; j < n; j++) {
-      if (i === j) continue;
-      w += t.wins[i][j] + t.losses[j][i];
-      d += t.draws[i][j] + t.draws[j][i];
-      games += t.wins[i][j] + t.losses[i][j] + t.draws[i][j] + t.wins[j][i] + t.losses[j][i] + t.draws[j][i];
-    }
-    return games ? (w + 0.5 * d) / games : NaN;
-  });
+  // Elo table, best first, with each player's score against the field (both seats) and its
+  // behaviour (the tactics metrics of docs/league.md).
   const fixed = (v: unknown, digits: number, unit = "") => (typeof v === "number" && Number.isFinite(v) ? v.toFixed(digits) + unit : "—");
   const elo = el("table", "cs-table cs-elo");
   elo.append(Object.assign(el("tr"), {
@@ -62,14 +52,14 @@ export function leagueSection(run: RunData, parent: HTMLElement) {
     const tr = el("tr");
     tr.append(el("td", "", p.name), el("td", "cs-num", p.elo.toFixed(0)),
       el("td", "cs-num", p.elo_95 ? `${p.elo_95[0].toFixed(0)} … ${p.elo_95[1].toFixed(0)}` : "—"),
-      el("td", "cs-num", fixed(score[i], 3)),
+      el("td", "cs-num", fixed(p.score, 3)),
       el("td", "cs-num", typeof p.vs_past_win_rate === "number" ? `${(100 * p.vs_past_win_rate).toFixed(1)} %` : "—"),
       el("td", "cs-num", fixed(p.kills, 0)),
       el("td", "cs-num", typeof p.kills_from_behind === "number" ? `${(100 * p.kills_from_behind).toFixed(0)} %` : "—"),
       el("td", "cs-num", fixed(p.kill_separation_m, 1, " m")),
       el("td", "cs-num", fixed(p.evasive_range_m, 1, " m")),
       el("td", "cs-num", fixed(p.episode_length_ticks, 0)));
-    tr.dataset.score = String(score[i]);
+    tr.dataset.score = String(p.score);
     elo.append(tr);
   }
   sec.append(el("h4", "", "Elo (random = 0), score against the field over both seats, and behaviour"), elo);

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <sstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "counterswarm/common/config.h"
@@ -222,6 +223,15 @@ TEST(Tournament, CountsEveryEpisodeRanksTheScriptedPilotAboveRandomAndIsSeeded) 
   EXPECT_DOUBLE_EQ(r.vs_past_win_rate[2], (r.wins[2][0] / 10.0 + r.wins[2][1] / 10.0) / 2);
   EXPECT_DOUBLE_EQ(r.vs_past_win_rate[1], r.wins[1][0] / 10.0);
   EXPECT_TRUE(std::isnan(r.vs_past_win_rate[0]));
+  // The score against the field counts both seats: the pilot's wins as the trainer are
+  // random's losses as the trainee.
+  const double pilot = (r.wins[2][0] + r.wins[2][1] + r.losses[0][2] + r.losses[1][2] +
+                        0.5 * (r.draws[2][0] + r.draws[2][1] + r.draws[0][2] + r.draws[1][2])) /
+                       40.0;
+  EXPECT_DOUBLE_EQ(r.score[2], pilot);
+  EXPECT_DOUBLE_EQ(r.ToJson()["players"][2]["score"].get<double>(), pilot);
+  EXPECT_NE(r.PlayersCsv().find(fmt::format("scripted,{:.1f},", r.elo[2])), std::string::npos);
+  EXPECT_NE(r.PlayersCsv().find(fmt::format("{:.4f}", pilot)), std::string::npos);
   const TournamentResult again = RunTournament(players, past, env, o);
   EXPECT_EQ(again.wins, r.wins);
   EXPECT_EQ(again.elo, r.elo);

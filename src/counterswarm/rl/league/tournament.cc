@@ -198,6 +198,14 @@ TournamentResult RunTournament(std::vector<Player*> players, std::vector<std::ve
   }
   const double per_pair = o.episodes_per_pair;
   for (int i = 0; i < np; ++i) {
+    double won = 0, drawn = 0, played = 0;
+    for (int j = 0; j < np; ++j) {
+      if (i == j) continue;
+      won += r.wins[i][j] + r.losses[j][i];  // i's wins in both seats
+      drawn += r.draws[i][j] + r.draws[j][i];
+      played += 2 * per_pair;
+    }
+    r.score.push_back(played > 0 ? (won + 0.5 * drawn) / played : NAN);
     double s = 0;
     for (int j : past[i]) s += trainer_rule_wins[i][j] / per_pair;
     r.vs_past_win_rate.push_back(past[i].empty() ? NAN : s / static_cast<double>(past[i].size()));
@@ -375,6 +383,7 @@ nlohmann::json TournamentResult::ToJson() const {
     ps.push_back({{"name", players[i]},
                   {"elo", Num(elo[i])},
                   {"elo_95", {Num(elo_low[i]), Num(elo_high[i])}},
+                  {"score", Num(score[i])},
                   {"vs_past_win_rate", Num(vs_past_win_rate[i])},
                   {"kills", kills[i]},
                   {"kills_from_behind", Num(kills_from_behind[i])},
@@ -408,15 +417,8 @@ std::string TournamentResult::PlayersCsv() const {
       "player,elo,elo_low,elo_high,score,vs_past_win_rate,kills,kills_from_behind,"
       "kill_separation_m,episode_length_ticks,evasions,evasive_range_m\n";
   for (size_t i = 0; i < players.size(); ++i) {
-    double w = 0, d = 0, n = 0;
-    for (size_t j = 0; j < players.size(); ++j) {
-      if (i == j) continue;
-      w += wins[i][j] + losses[j][i];  // i's wins in both seats
-      d += draws[i][j] + draws[j][i];
-      n += wins[i][j] + losses[i][j] + draws[i][j] + wins[j][i] + losses[j][i] + draws[j][i];
-    }
     s += fmt::format("{},{:.1f},{:.1f},{:.1f},{:.4f},{:.4f},{},{:.4f},{:.2f},{:.1f},{},{:.2f}\n",
-                     players[i], elo[i], elo_low[i], elo_high[i], n > 0 ? (w + 0.5 * d) / n : NAN,
+                     players[i], elo[i], elo_low[i], elo_high[i], score[i],
                      vs_past_win_rate[i], kills[i], kills_from_behind[i], kill_separation_m[i],
                      episode_length[i], evasions[i], evasive_range_m[i]);
   }

@@ -50,6 +50,8 @@ struct TournamentResult {
   std::vector<std::vector<int64_t>> wins, losses, draws;
   std::vector<std::vector<std::array<int64_t, 7>>> cases;  // termination cases 1..7
   std::vector<double> elo, elo_low, elo_high;
+  // Per player: the mean game score against the field over both seats (win 1, draw ½).
+  std::vector<double> score;
   // Per player: the training-rule win rate in the trainee seat against an equal mix of the
   // players listed in `past[i]` (NaN when empty).
   std::vector<double> vs_past_win_rate;
