@@ -37,6 +37,29 @@ TEST(OpponentSampler, DeltaHalfKeepsTheLatestHalf) {
   EXPECT_EQ(OpponentSampler(5, 1.0, Sampling::kUniform).first(), 4) << "δ = 1: the latest only";
 }
 
+TEST(OpponentSampler, LatestShareMixesThePredecessorIntoTheWindow) {
+  // s = 0.5 at generation 5, δ = 0: generation 4 in 0.5 + 0.5/5 of the episodes, the others
+  // in 0.5/5 each.
+  const OpponentSampler s(5, 0.0, Sampling::kUniform, 0.5);
+  EXPECT_DOUBLE_EQ(s.Probability(4), 0.6);
+  EXPECT_DOUBLE_EQ(s.Probability(0), 0.1);
+  const auto f = Frequencies(s, 5, 200000);
+  EXPECT_NEAR(f[4], 0.6, 0.005);
+  for (int g = 0; g < 4; ++g) EXPECT_NEAR(f[g], 0.1, 0.004) << g;
+  // s = 1 is δ = 1; s = 0 draws exactly as without the option (the same random stream).
+  const auto only = Frequencies(OpponentSampler(5, 0.0, Sampling::kUniform, 1.0), 5, 1000);
+  EXPECT_DOUBLE_EQ(only[4], 1.0);
+  Rng a(3), b(3);
+  const OpponentSampler plain(5, 0.0, Sampling::kUniform), zero(5, 0.0, Sampling::kUniform, 0.0);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(plain.Draw(a), zero.Draw(b));
+  // With PFSP the share goes on top of the PFSP weights.
+  OpponentSampler p(3, 0.0, Sampling::kPfsp, 0.25);
+  for (int i = 0; i < 98; ++i) p.Record(0, true);  // random always wins, generation 2 never
+  for (int i = 0; i < 98; ++i) p.Record(2, false);
+  EXPECT_NEAR(p.Probability(2), 0.25 + 0.75 * (1.0 / 100) / (99.0 / 100 + 0.5 + 1.0 / 100), 1e-12);
+  EXPECT_NEAR(p.Probability(0) + p.Probability(1) + p.Probability(2), 1.0, 1e-12);
+}
+
 TEST(OpponentSampler, PfspMeetsTheOpponentsThatStillWinMoreOften) {
   OpponentSampler s(3, 0.0, Sampling::kPfsp);  // 0, 1, 2
   for (int i = 0; i < 98; ++i) s.Record(0, false);  // the trainee always beats random
@@ -56,6 +79,9 @@ TEST(OpponentSampler, BadInputIsAnError) {
             std::string::npos);
   EXPECT_THROW(OpponentSampler(3, -0.1, Sampling::kUniform), Error);
   EXPECT_THROW(OpponentSampler(0, 0.0, Sampling::kUniform), Error);
+  EXPECT_NE(testing::ErrorOf([] { OpponentSampler(3, 0.0, Sampling::kUniform, 1.2); })
+                .find("league.latest_share must be in [0, 1], got 1.2"),
+            std::string::npos);
   EXPECT_NE(testing::ErrorOf([] { ParseSampling("elo"); }).find("\"uniform\" or \"pfsp\""),
             std::string::npos);
 }

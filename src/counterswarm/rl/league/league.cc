@@ -36,6 +36,8 @@ void LeagueOptions::Validate() const {
   ThrowUnless(trainees >= 1 && trainees <= 64, "league.trainees must be in [1, 64], got {}",
               trainees);
   ParseSampling(opponent_sampling);
+  ThrowUnless(latest_share >= 0 && latest_share <= 1,
+              "league.latest_share must be in [0, 1], got {}", latest_share);
   ThrowUnless(metrics_every_episodes >= 1, "league.metrics_every_episodes must be >= 1, got {}",
               metrics_every_episodes);
   ThrowUnless(checkpoint_interval_env_steps >= 1,
@@ -71,7 +73,8 @@ class GenerationTraining final : public Algorithm {
       : sac_(sac),
         generation_(generation),
         options_(options),
-        sampler_(generation, options.delta, ParseSampling(options.opponent_sampling)),
+        sampler_(generation, options.delta, ParseSampling(options.opponent_sampling),
+                 options.latest_share),
         pool_(std::move(pool)),
         seed_(seed),
         rng_(seed, 0x1EA6'0000ull),

@@ -38,6 +38,7 @@ struct LeagueOptions {
   int trainees = 1;                           // k independent trainees per generation
   std::string opponent_sampling = "uniform";  // uniform | pfsp (opponent_sampler.h)
   bool opponent_deterministic = false;        // frozen opponents act tanh(μ) (else sample)
+  double latest_share = 0.0;                  // share of episodes against generation n−1 (opponent_sampler.h)
   // Generation n >= 2 starts from n−1's networks and its entropy coefficient α (true), or
   // from sac.initial_alpha (false: the exploration of a fresh start on inherited networks).
   bool inherit_alpha = true;
@@ -56,6 +57,7 @@ struct LeagueOptions {
     v("trainees", trainees);
     v("opponent_sampling", opponent_sampling);
     v("opponent_deterministic", opponent_deterministic);
+    v("latest_share", latest_share);
     v("inherit_alpha", inherit_alpha);
     v("scripted_opponent", scripted_opponent);
     v("metrics_every_episodes", metrics_every_episodes);

@@ -5,6 +5,10 @@
 //   pfsp     prioritised fictitious self-play (AlphaStar's f_hard with p = 1): generation g
 //            with weight (its wins against the trainee + 1) / (its games + 2), so the
 //            opponents that still beat the trainee are met more often.
+// Beyond the thesis, `latest_share` s: with probability s the trainer is generation n−1,
+// otherwise it is drawn by the rule above (s = 0: the thesis; s = 1: δ = 1). Meeting only
+// the predecessor gives a generation that beats it but cycles; the uniform past is stable
+// but gives no step (bench/results/dogfight-league-ego/README.md); s mixes the two.
 #pragma once
 
 #include <cstdint>
@@ -21,8 +25,9 @@ Sampling ParseSampling(const std::string& name);
 
 class OpponentSampler {
  public:
-  /// For the trainee of generation `generation` (>= 1). Throws Error for δ outside [0, 1].
-  OpponentSampler(int generation, double delta, Sampling sampling);
+  /// For the trainee of generation `generation` (>= 1). Throws Error for δ or
+  /// latest_share outside [0, 1].
+  OpponentSampler(int generation, double delta, Sampling sampling, double latest_share = 0);
 
   int first() const { return first_; }  // ⌊δ·(n−1)⌋
   int last() const { return last_; }    // n − 1
@@ -34,8 +39,12 @@ class OpponentSampler {
   double Probability(int g) const;
 
  private:
+  // The window rule alone, without the latest share.
+  double WindowProbability(int g) const;
+
   int first_, last_;
   Sampling sampling_;
+  double latest_share_;
   std::vector<int64_t> games_, wins_;  // per generation of the window
 };
 
