@@ -465,6 +465,18 @@ TEST(DogfightPilot, ActBatchMatchesActAndIsAllocationFree) {
   EXPECT_NE(ErrorOf([&] { pilot.ActFields(self, std::span<const float>(opp).first(8), 2, fields); })
                 .find("batch of 2"),
             std::string::npos);
+
+  // Rows of 20 (obs.setpoints): the same actions from the first 16 numbers of each row.
+  constexpr int kWide = kObs + 4;
+  std::vector<float> wide(n * kWide, 5.f), wide_act(n * kAct, NAN);
+  for (int64_t i = 0; i < n; ++i)
+    std::copy_n(&obs[i * kObs], kObs, &wide[i * kWide]);
+  pilot.ActBatch(wide, n, wide_act, kWide);
+  EXPECT_EQ(wide_act, batch);
+  EXPECT_NE(ErrorOf([&] { pilot.ActBatch(wide, n, wide_act, 15); }).find("at least 16"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { pilot.ActBatch(obs, n, wide_act, kWide); }).find("need 1280"),
+            std::string::npos);
 }
 
 TEST(DogfightPilot, RejectsBadSizes) {

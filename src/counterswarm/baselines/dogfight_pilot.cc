@@ -115,18 +115,21 @@ void DogfightPilot::Act(std::span<const float> obs, std::span<float> action) con
   ActOne(obs.data(), obs.data() + env::dogfight::kDroneObsDim, action.data());
 }
 
-void DogfightPilot::ActBatch(std::span<const float> obs, int64_t n,
-                             std::span<float> actions) const {
+void DogfightPilot::ActBatch(std::span<const float> obs, int64_t n, std::span<float> actions,
+                             int stride) const {
   constexpr int64_t kA = env::dogfight::kDogfightActionDim;
   ThrowUnless(n >= 0, "dogfight pilot: batch size must be >= 0, got {}", n);
-  ThrowUnless(static_cast<int64_t>(obs.size()) >= n * kDogfightPilotObsDim,
+  ThrowUnless(stride >= kDogfightPilotObsDim,
+              "dogfight pilot: observation rows of {} numbers, expected at least {}", stride,
+              kDogfightPilotObsDim);
+  ThrowUnless(static_cast<int64_t>(obs.size()) >= n * stride,
               "dogfight pilot: {} observation numbers for a batch of {} (need {})", obs.size(), n,
-              n * kDogfightPilotObsDim);
+              n * stride);
   ThrowUnless(static_cast<int64_t>(actions.size()) >= n * kA,
               "dogfight pilot: room for {} action numbers for a batch of {} (need {})",
               actions.size(), n, n * kA);
   for (int64_t i = 0; i < n; ++i) {
-    const float* row = obs.data() + i * kDogfightPilotObsDim;
+    const float* row = obs.data() + i * stride;
     ActOne(row, row + env::dogfight::kDroneObsDim, actions.data() + i * kA);
   }
 }

@@ -161,9 +161,11 @@ class DogfightPilot {
   /// thread-safe (const). Throws Error when obs has fewer than 16 or action fewer than 4
   /// numbers.
   void Act(std::span<const float> obs, std::span<float> action) const;
-  /// n observations (n x 16, row-major) -> n actions (n x 4). Throws Error when n < 0 or a
-  /// span is too small.
-  void ActBatch(std::span<const float> obs, int64_t n, std::span<float> actions) const;
+  /// n observations (n rows of `stride` >= 16 numbers, row-major; the pilot reads the first
+  /// 16 of each: 20 with env.obs.setpoints, which it ignores) -> n actions (n x 4). Throws
+  /// Error when n < 0, stride < 16 or a span is too small.
+  void ActBatch(std::span<const float> obs, int64_t n, std::span<float> actions,
+                int stride = kDogfightPilotObsDim) const;
   /// The same from the spec's two observation fields as a BatchedEnv lays them out (self:
   /// n x 8, opponent: n x 8, row r = env r / 2, agent r % 2) -> n actions (n x 4, the
   /// batch's action layout): every agent of every arena, no interleaving copy. Throws Error

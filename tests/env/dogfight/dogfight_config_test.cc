@@ -177,6 +177,9 @@ TEST(DogfightConfig, BadInputIsAClearErrorNamingTheKey) {
   EXPECT_NE(LoadError("[shaping]\nanneal_length_steps = 0").find("shaping.anneal_length_steps"),
             npos);
   EXPECT_NE(LoadError("[shaping]\nscale = -1").find("shaping.scale must be >= 0"), npos);
+  EXPECT_NE(LoadError("[aim_shaping]\nscale = -1").find("aim_shaping.scale must be >= 0"), npos);
+  EXPECT_NE(LoadError("[aim_shaping]\ngamma = 0").find("aim_shaping.gamma must be in (0, 1]"),
+            npos);
   EXPECT_NE(LoadError("[action]\nmax_speed_mps = 0").find("action.max_speed_mps must be > 0"),
             npos);
   EXPECT_NE(LoadError("[action]\nmax_delta_speed_mps = -0.2").find("action.max_delta_speed_mps"),

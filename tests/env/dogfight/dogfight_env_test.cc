@@ -425,6 +425,96 @@ TEST(DogfightEnv, LiteralScheduleInTheEnv) {
   EXPECT_EQ(env.alpha(), 0.0);
 }
 
+TEST(AimPotential, TailChaseIsFullScaleHeadOnAndAbreastAreZeroAndItIsAntisymmetric) {
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d a(0, 0, 40), b(20, 0, 40);
+  EXPECT_DOUBLE_EQ(AimPotential(a, x, b, x, 10.0), 10.0);   // b ahead of a, a behind b
+  EXPECT_DOUBLE_EQ(AimPotential(b, x, a, x, 10.0), -10.0);  // the same pair seen from b
+  EXPECT_DOUBLE_EQ(AimPotential(a, x, b, -x, 10.0), 0.0);   // head-on: both aim
+  EXPECT_DOUBLE_EQ(AimPotential(a, -x, b, x, 10.0), 0.0);   // back to back: neither
+  EXPECT_NEAR(AimPotential(a, y, b, y, 10.0), 0.0, 1e-12);  // abreast
+  // a aims at b, b flies across (90°): half the scale.
+  EXPECT_NEAR(AimPotential(a, x, b, y, 10.0), 5.0, 1e-12);
+  // 60° off a's nose, b flying away from a: (cos 60° + 1) / 2.
+  const Eigen::Vector3d off(std::cos(kPi / 3), std::sin(kPi / 3), 0);
+  EXPECT_NEAR(AimPotential(a, off, b, x, 10.0), 7.5, 1e-12);
+  EXPECT_EQ(AimPotential(a, x, a, x, 10.0), 0.0);  // coincident
+  EXPECT_EQ(AimPotential(a, x, Eigen::Vector3d(NAN, 0, 40), x, 10.0), 0.0);
+}
+
+TEST(DogfightEnv, AimShapingIsTheDiscountedPotentialDifferenceMirroredAndZeroAtTheEnd) {
+  DogfightConfig plain = Unshaped();
+  DogfightConfig aimed = plain;
+  aimed.aim_shaping.scale = 10.0;
+  aimed.aim_shaping.gamma = 0.9;
+  DogfightEnv a(plain), b(aimed);
+  // The trainee 12 m behind the trainer, both heading +x: the trainee interdicts it after 3
+  // ticks; until then Φ stays near +10 (neither moves much).
+  const auto trainee = Drone({0, 0, 40}, 0.0), trainer = Drone({12, 0, 40}, 0.0);
+  a.ResetTo(trainee, trainer);
+  b.ResetTo(trainee, trainer);
+  const auto& s = b.world();
+  auto phi = [&] {
+    return AimPotential(s.state(kTrainee).p_WB, ConeAxisOf(ConeAxis::kHeading, s.state(kTrainee).q_WB),
+                        s.state(kTrainer).p_WB, ConeAxisOf(ConeAxis::kHeading, s.state(kTrainer).q_WB),
+                        10.0);
+  };
+  double phi0 = phi();
+  EXPECT_NEAR(phi0, 10.0, 1e-6);
+  a.Step(Zero());
+  b.Step(Zero());
+  ASSERT_FALSE(b.done());
+  const double f = 0.9 * phi() - phi0;  // ≈ −1: γΦ' − Φ with Φ ≈ 10
+  EXPECT_NEAR(b.rewards()[kTrainee] - a.rewards()[kTrainee], f, 1e-4);
+  EXPECT_NEAR(b.rewards()[kTrainer] - a.rewards()[kTrainer], -f, 1e-4);
+  EXPECT_LT(f, -0.9);
+  // The last step: the terminal state's potential is 0, so F = −Φ(s).
+  phi0 = phi();
+  while (!b.done()) {
+    phi0 = phi();
+    a.Step(Zero());
+    b.Step(Zero());
+  }
+  EXPECT_EQ(b.termination(), Termination::kTraineeInterdicts);
+  EXPECT_NEAR(b.rewards()[kTrainee] - a.rewards()[kTrainee], -phi0, 1e-4);
+  EXPECT_NEAR(b.rewards()[kTrainer] - a.rewards()[kTrainer], phi0, 1e-4);
+  // The description names the shaping only when it is on.
+  EXPECT_NE(b.spec().rewards.find("cos ATA"), std::string::npos);
+  EXPECT_EQ(a.spec().rewards.find("cos ATA"), std::string::npos);
+}
+
+TEST(DogfightEnv, AimShapingTelescopesOverAnEpisodeWithoutDiscount) {
+  // γ = 1: the shaping of a whole terminated episode sums to −Φ(s0), whatever happened.
+  DogfightConfig plain = Unshaped();
+  plain.action.repeat = 5;
+  plain.episode_s = 4.0;              // 40 steps of 5 ticks
+  plain.time_out_terminates = true;   // so the last state is terminal (Φ = 0)
+  DogfightConfig aimed = plain;
+  aimed.aim_shaping.scale = 7.0;
+  aimed.aim_shaping.gamma = 1.0;
+  DogfightEnv a(plain), b(aimed);
+  // 32 m apart, the trainer broadside, the trainee turning all episode: Φ changes every
+  // step and no lock ends the episode before its time-out.
+  const auto trainee = Drone({0, 0, 40}, 0.3), trainer = Drone({30, 10, 40}, kPi / 2);
+  a.ResetTo(trainee, trainer);
+  b.ResetTo(trainee, trainer);
+  const double phi0 = AimPotential(trainee.p_WB, ConeAxisOf(ConeAxis::kHeading, trainee.q_WB),
+                                   trainer.p_WB, ConeAxisOf(ConeAxis::kHeading, trainer.q_WB), 7.0);
+  std::vector<float> act = Zero();
+  act[3] = -0.3f;  // the trainee yaws right
+  double sum = 0;
+  StepOutcome o;
+  while (!b.done()) {
+    a.Step(act);
+    o = b.Step(act);
+    sum += b.rewards()[kTrainee] - a.rewards()[kTrainee];
+  }
+  ASSERT_TRUE(o.terminated);
+  EXPECT_EQ(b.termination(), Termination::kTimeOut);
+  EXPECT_NEAR(sum, -phi0, 1e-3);
+  EXPECT_NE(phi0, 0.0);
+}
+
 TEST(DogfightEnv, TeamRewardIsTheTraineesReturn) {
   const DogfightConfig c = Unshaped();
   DogfightEnv env(c);
@@ -589,6 +679,47 @@ TEST(DogfightEnv, WorldObservationIsOwnFirstAndNormalised) {
   EXPECT_NEAR(o.at(kSelf, kTrainer, 7), 2.0 / 3.0, 1e-6);
   EXPECT_NEAR(o.at(kOpponent, kTrainee, 7), 2.0 / 3.0, 1e-6);
   EXPECT_EQ(o.at(kSelf, kTrainee, 7), 1.0f);
+}
+
+TEST(DogfightEnv, SetpointFieldShowsTheOwnSetPointsOnlyWhenAsked) {
+  DogfightConfig c = Unshaped();
+  c.obs.frame = "egocentric";
+  c.obs.setpoints = true;
+  c.action.frame = "heading";
+  DogfightEnv env(c);
+  ASSERT_EQ(env.spec().obs.size(), 3u);
+  EXPECT_EQ(env.spec().obs[kSetpoint].name, "setpoint");
+  EXPECT_EQ(env.spec().obs_numbers(), 20);
+  EXPECT_EQ(DogfightObsDim(c), 20);
+  EXPECT_EQ(DogfightObsDim(Unshaped()), 16);
+  // The trainee faces +y flying 3 m/s forward; the trainer faces +x flying 1 m/s.
+  env.ResetTo(Drone({0, 0, 40}, kPi / 2, {0, 3, 0}), Drone({-5, 30, 42}, 0.0, {1, 0, 0}));
+  Obs o(env.spec());
+  auto sp = [&](int agent, int k) { return o.data[kSetpoint][agent * kSetpointObsDim + k]; };
+  env.WriteObservation(o.view);
+  EXPECT_NEAR(sp(kTrainee, 0), 0.3, 1e-6);  // set-points start at the state: 3 m/s forward
+  EXPECT_NEAR(sp(kTrainee, 1), 0.0, 1e-6);
+  EXPECT_NEAR(sp(kTrainee, 3), 0.0, 1e-6);
+  EXPECT_NEAR(sp(kTrainer, 0), 0.1, 1e-6);
+  // The trainee speeds up (+0.2 m/s) and turns its yaw set-point left by 5° on one tick:
+  // the set-point leads the heading, which has only begun to turn.
+  std::vector<float> a = Zero();
+  a[0] = 1.f;
+  a[3] = 1.f;
+  env.Step(a);
+  env.WriteObservation(o.view);
+  EXPECT_NEAR(sp(kTrainee, 0), 0.32, 0.002);
+  EXPECT_GT(sp(kTrainee, 3), 0.5f * 5.f / 180.f);
+  EXPECT_LE(sp(kTrainee, 3), 5.f / 180.f + 1e-6f);
+  EXPECT_NEAR(sp(kTrainer, 3), 0.0, 1e-6);
+  // World frame: world ENU components.
+  c.obs.frame = "world";
+  DogfightEnv world(c);
+  world.ResetTo(Drone({0, 0, 40}, kPi / 2, {0, 3, 0}), Drone({-5, 30, 42}, 0.0, {1, 0, 0}));
+  Obs w(world.spec());
+  world.WriteObservation(w.view);
+  EXPECT_NEAR(w.data[kSetpoint][1], 0.3, 1e-6);  // trainee: +y
+  EXPECT_NEAR(w.data[kSetpoint][kSetpointObsDim + 0], 0.1, 1e-6);  // trainer: +x
 }
 
 TEST(DogfightEnv, EgocentricObservationIsInTheHeadingFrame) {

@@ -187,12 +187,39 @@ TEST(League, BadConfigsAreRefusedBeforeTraining) {
   c.env.generations.clear();
   EXPECT_THROW(RunLeague(c, dir.path() / "b", false, "t", false), Error);
   EXPECT_FALSE(fs::exists(dir.path() / "b" / "league.json"));
+  c = Tiny(1);
+  c.env.aim_shaping.scale = 5.0;
+  c.env.aim_shaping.gamma = 0.95;  // sac.gamma = 0.99
+  EXPECT_NE(testing::ErrorOf([&] { RunLeague(c, dir.path() / "d", false, "t", false); })
+                .find("env.aim_shaping.gamma (0.95) must equal sac.gamma (0.99)"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path() / "d" / "league.json"));
   const std::string e = testing::ErrorOf(
       [] { config::FromString<LeagueConfig>("[league]\ngenerashuns = 3\n", "d.toml"); });
   EXPECT_NE(e.find("league.generashuns"), std::string::npos) << e;
   EXPECT_NE(testing::ErrorOf([&] { RunLeague(Tiny(1), dir.path() / "c", true, "t", false); })
                 .find("holds no league"),
             std::string::npos);
+}
+
+TEST(Tournament, TheSetpointFieldChangesNothingForThePilotAndTheRandomActor) {
+  // Neither reads the 4 extra numbers of obs.setpoints: the same seeded games, episode for
+  // episode (a pilot that took the 20-number rows as 16-number ones would fly blind).
+  env::dogfight::DogfightConfig plain, wide;
+  wide.obs.setpoints = true;
+  TournamentOptions o;
+  o.episodes_per_pair = 6;
+  o.bootstrap = 10;
+  auto run = [&](const env::dogfight::DogfightConfig& env) {
+    auto random = MakeRandomPlayer();
+    auto scripted = MakeScriptedPlayer(env);
+    return RunTournament({random.get(), scripted.get()}, {{}, {0}}, env, o);
+  };
+  const TournamentResult a = run(plain), b = run(wide);
+  EXPECT_EQ(a.wins, b.wins);
+  EXPECT_EQ(a.draws, b.draws);
+  EXPECT_EQ(a.cases, b.cases);
+  EXPECT_GT(b.wins[1][0], 3) << "the pilot still beats random";
 }
 
 TEST(Tournament, CountsEveryEpisodeRanksTheScriptedPilotAboveRandomAndIsSeeded) {

@@ -52,6 +52,15 @@ TEST(OpponentSampler, LatestShareMixesThePredecessorIntoTheWindow) {
   Rng a(3), b(3);
   const OpponentSampler plain(5, 0.0, Sampling::kUniform), zero(5, 0.0, Sampling::kUniform, 0.0);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(plain.Draw(a), zero.Draw(b));
+  // A window of one generation (generation 1; δ = 1) takes no draw for the share either, so
+  // a league's generation 1 is the same with and without the option.
+  for (const int n : {1, 4}) {
+    const double delta = n == 1 ? 0.0 : 1.0;
+    Rng c(5), d(5);
+    const OpponentSampler off(n, delta, Sampling::kUniform), half(n, delta, Sampling::kUniform, 0.5);
+    for (int i = 0; i < 100; ++i) EXPECT_EQ(off.Draw(c), half.Draw(d)) << n;
+    EXPECT_EQ(c.Uniform(), d.Uniform()) << n;
+  }
   // With PFSP the share goes on top of the PFSP weights.
   OpponentSampler p(3, 0.0, Sampling::kPfsp, 0.25);
   for (int i = 0; i < 98; ++i) p.Record(0, true);  // random always wins, generation 2 never

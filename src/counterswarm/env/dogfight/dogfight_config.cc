@@ -74,6 +74,12 @@ void DogfightRewardConfig::Validate() const {
   CheckNonNegative(time_penalty, "reward.time_penalty", "(subtracted per tick)");
 }
 
+void DogfightAimShapingConfig::Validate() const {
+  CheckNonNegative(scale, "aim_shaping.scale", "(reward units; 0 = off)");
+  ThrowUnless(Finite(gamma) && gamma > 0 && gamma <= 1,
+              "aim_shaping.gamma must be in (0, 1] (the learner's discount), got {}", gamma);
+}
+
 void DogfightShapingConfig::Validate() const {
   ParseAnnealForm(anneal);
   CheckNonNegative(scale, "shaping.scale", "(per m^2; the formula fixes the sign)");
@@ -122,6 +128,7 @@ void DogfightConfig::Validate() const {
   action.Validate();
   reward.Validate();
   shaping.Validate();
+  aim_shaping.Validate();
   obs.Validate();
   ParseConeAxis(cone_axis);
   CheckPositive(episode_s, "episode_s", "s");

@@ -150,6 +150,25 @@ struct DogfightShapingConfig {
   void Validate() const;
 };
 
+/// Beyond the thesis: a potential-based aim reward for every generation (section
+/// [aim_shaping]). Each env step adds F = gamma · Φ(s') − Φ(s) to the trainee (−F to the
+/// trainer), Φ(s') = 0 when the step ends the episode (not at a time-out truncation), with
+/// Φ = scale · (cos ATA_trainee − cos ATA_trainer) / 2 (AimPotential). Potential-based
+/// shaping leaves the optimal policies against a fixed opponent unchanged (Ng, Harada &
+/// Russell 1999) when gamma is the learner's discount, so it needs no annealing; the
+/// league checks gamma == sac.gamma. docs/dogfight.md, "Aim shaping", says why.
+struct DogfightAimShapingConfig {
+  double scale = 0.0;   // Φ's amplitude, reward units (0 = off, the thesis)
+  double gamma = 0.99;  // the learner's discount per env step (= sac.gamma)
+
+  template <class V>
+  void Visit(V& v) {
+    v("scale", scale);
+    v("gamma", gamma);
+  }
+  void Validate() const;
+};
+
 /// α of the shaping reward at trainer step `step` of generation `generation` whose length
 /// is `generation_steps` (pure; tests check its breakpoints). 0 when generation >
 /// last_generation (or < 1); else with s = min(1, generation_steps / reference), t′ = s ·
@@ -163,11 +182,15 @@ struct DogfightObsConfig {
   // Egocentric only: the opponent's relative position is divided by this, m, and clipped to
   // [-1, 1]. 100 m = the largest default termination distance, so a live episode never clips.
   double relative_scale_m = 100.0;
+  // Beyond the thesis: a third field `setpoint` with the drone's own velocity and yaw
+  // set-points, which its actions change but the thesis's 16 numbers do not show.
+  bool setpoints = false;
 
   template <class V>
   void Visit(V& v) {
     v("frame", frame);
     v("relative_scale_m", relative_scale_m);
+    v("setpoints", setpoints);
   }
   void Validate() const;
 };
@@ -211,6 +234,7 @@ struct DogfightConfig {
   DogfightActionConfig action;
   DogfightRewardConfig reward;
   DogfightShapingConfig shaping;
+  DogfightAimShapingConfig aim_shaping;
   DogfightObsConfig obs;
   // World physics (tick = substep_s · substeps_per_tick = 20 ms = 50 Hz, the thesis clock).
   physics::PhysicsParams physics;
@@ -235,6 +259,7 @@ struct DogfightConfig {
     v.Section("action", action);
     v.Section("reward", reward);
     v.Section("shaping", shaping);
+    v.Section("aim_shaping", aim_shaping);
     v.Section("obs", obs);
     v.Section("physics", physics);
     v.Section("control", control);

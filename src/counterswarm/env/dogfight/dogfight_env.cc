@@ -86,6 +86,19 @@ Eigen::Vector3d ConeAxisOf(ConeAxis axis, const Eigen::Quaterniond& q_WB) {
   return q_WB.normalized() * Eigen::Vector3d::UnitX();
 }
 
+double AimPotential(const Eigen::Vector3d& p_s, const Eigen::Vector3d& axis_s,
+                    const Eigen::Vector3d& p_o, const Eigen::Vector3d& axis_o, double scale) {
+  const Eigen::Vector3d r = p_o - p_s;
+  const double d = r.norm();
+  if (!(d > 1e-9) || !std::isfinite(d)) return 0.0;
+  const double phi = 0.5 * scale * (axis_s.dot(r) + axis_o.dot(r)) / d;  // cos ATA_s − cos ATA_o
+  return std::isfinite(phi) ? phi : 0.0;
+}
+
+int DogfightObsDim(const DogfightConfig& config) {
+  return 2 * kDroneObsDim + (config.obs.setpoints ? kSetpointObsDim : 0);
+}
+
 EnvSpec MakeEnvSpec(const DogfightConfig& config) {
   config.Validate();
   const ObsFrame frame = ParseObsFrame(config.obs.frame);
@@ -128,6 +141,15 @@ EnvSpec MakeEnvSpec(const DogfightConfig& config) {
                          "health / full health",
                          pos_text, vel_text),
        "", ""});
+  if (config.obs.setpoints) {
+    spec.obs.push_back(
+        {"setpoint", FieldKind::kVector, {kSetpointObsDim}, {-1, -1, -1, -1}, {1, 1, 1, 1}, "1",
+         fmt::format("own set-points: [0:3] velocity set-point / {:g} m/s ({}); [3] wrap(yaw_sp "
+                     "- yaw) / pi",
+                     config.action.max_speed_mps,
+                     ego ? "own heading frame: forward, left, up" : "world ENU"),
+         "", ""});
+  }
   spec.action = {kDogfightActionDim, std::vector<float>(kDogfightActionDim, -1.f),
                  std::vector<float>(kDogfightActionDim, 1.f), "1",
                  fmt::format("velocity set-point += a[0..2] * {:g} m/s ({}), |v_sp| capped "
@@ -148,9 +170,15 @@ EnvSpec MakeEnvSpec(const DogfightConfig& config) {
       "per agent (mirrored): -{:g} per tick; {:g} to the victor and {:g} to the loser on the "
       "final tick; generations 1..{}: -{:g} * alpha * {:g}^t * |p_trainer - p_trainee|^2 "
       "(alpha: {} anneal from step {} over {} steps of a {}-step generation, scaled to "
-      "shorter generations). team_reward = the trainee's return",
+      "shorter generations){}. team_reward = the trainee's return",
       r.time_penalty, r.win, r.loss, sh.last_generation, sh.scale, sh.gamma, sh.anneal,
-      sh.anneal_start_step, sh.anneal_length_steps, sh.reference_generation_steps);
+      sh.anneal_start_step, sh.anneal_length_steps, sh.reference_generation_steps,
+      config.aim_shaping.scale > 0
+          ? fmt::format("; every step +/- ({:g} * Phi' - Phi), Phi = {:g} * (cos ATA_self - "
+                        "cos ATA_opponent) / 2 at the step's start and end (0 at a terminal "
+                        "state)",
+                        config.aim_shaping.gamma, config.aim_shaping.scale)
+          : std::string());
   spec.terminations = fmt::format(
       "first of, in order: 2 trainee crash (ground below {:g} m, landed, arena |x|,|y| > {:g} "
       "m or z > {:g} m, physics crash, NaN, drone-drone contact) -> trainer; 1 trainer crash "
@@ -287,20 +315,37 @@ StepOutcome DogfightEnv::Step(std::span<const float> actions) {
     if (bad) ++sanitized_actions_;
   }
   for (int i = 0; i < kNumAgents; ++i) rewards_[i] = 0.f;
+  const double phi0 = TraineeAimPotential();
   Termination term = Termination::kNone;
   for (int r = 0; r < config_.action.repeat && term == Termination::kNone; ++r) term = Tick();
   termination_ = term;
-  for (int i = 0; i < kNumAgents; ++i) returns_[i] += rewards_[i];
 
   const int victor = Victor(term);
   StepOutcome o;
   const bool time_out = term == Termination::kTimeOut;
   o.truncated = time_out && !config_.time_out_terminates;
   o.terminated = term != Termination::kNone && !o.truncated;
+  if (config_.aim_shaping.scale > 0.0) {  // F = γΦ(s') − Φ(s); a terminal state's Φ is 0
+    const double phi1 = o.terminated ? 0.0 : TraineeAimPotential();
+    const double f = config_.aim_shaping.gamma * phi1 - phi0;
+    rewards_[kTrainee] += static_cast<float>(f);
+    rewards_[kTrainer] -= static_cast<float>(f);
+  }
+  for (int i = 0; i < kNumAgents; ++i) returns_[i] += rewards_[i];
   o.win = victor == kTrainee;
   o.loss = victor == kTrainer;
   done_ = term != Termination::kNone;
   return o;
+}
+
+double DogfightEnv::TraineeAimPotential() const {
+  if (config_.aim_shaping.scale <= 0.0) return 0.0;
+  const physics::QuadrotorState& a = world_.state(kTrainee);
+  const physics::QuadrotorState& b = world_.state(kTrainer);
+  if (a.invalid || b.invalid || !a.q_WB.coeffs().allFinite() || !b.q_WB.coeffs().allFinite())
+    return 0.0;
+  return AimPotential(a.p_WB, ConeAxisOf(cone_axis_, a.q_WB), b.p_WB,
+                      ConeAxisOf(cone_axis_, b.q_WB), config_.aim_shaping.scale);
 }
 
 Termination DogfightEnv::Tick() {
@@ -448,6 +493,13 @@ void DogfightEnv::WriteObservation(const ObsView& out) const {
       opp[5] = Clip(ov.z() * inv_v, -vb, vb);
       opp[6] = Clip(std::isfinite(o.yaw - s.yaw) ? math::WrapAngle(o.yaw - s.yaw) / kPi : 0.0, -1, 1);
       opp[7] = Clip(o.health, 0, 1);
+    }
+    if (config_.obs.setpoints) {
+      float* sp = &out[kSetpoint][i * kSetpointObsDim];
+      const Eigen::Vector3d v = frame_ == ObsFrame::kWorld ? v_sp_[i] : math::WorldToHeading(s.yaw, v_sp_[i]);
+      for (int a = 0; a < 3; ++a) sp[a] = Clip(v[a] * inv_v, -1, 1);
+      const double e = yaw_sp_[i] - s.yaw;
+      sp[3] = Clip(std::isfinite(e) ? math::WrapAngle(e) / kPi : 0.0, -1, 1);
     }
   }
 }

@@ -51,7 +51,10 @@
 // Reward (per agent, mirrored: each agent's own view): − reward.time_penalty every tick;
 //   + reward.win to the victor and + reward.loss to the loser on the final tick; in the
 //   shaped generations both get − shaping.scale · α · γ^t · |p_1 − p_0|² (t = ticks before
-//   this one, α = ShapingAlpha at the step set by set_training_step).
+//   this one, α = ShapingAlpha at the step set by set_training_step). With aim_shaping.scale
+//   > 0 each step also adds F = gamma · Φ(s') − Φ(s) to the trainee and −F to the trainer,
+//   Φ = AimPotential of the trainee at the step's start and end (Φ(s') = 0 when the step
+//   ends the episode other than by a time-out truncation).
 // Observation (per agent, own-first; float32, normalised, every number finite and clipped
 //   to its declared bounds):
 //   self     [8]  world frame: position (p − (0, 0, ceiling/2)) / (half, half, ceiling/2)
@@ -62,6 +65,9 @@
 //                 velocity in self's heading frame / max_speed_mps [-2, 2], yaw_o − yaw_s
 //                 wrapped / π [-1, 1], health / row health [0, 1] (self's velocity is then
 //                 in its heading frame too; self's position and yaw stay world).
+//   setpoint [4]  only with obs.setpoints: own velocity set-point / max_speed_mps [-1, 1]
+//                 (world ENU, or own heading frame when obs.frame is egocentric), then
+//                 wrap(yaw_sp − yaw) / π [-1, 1] (how far the yaw set-point runs ahead).
 // Episode statistics (the trainee's view: win, loss, team_reward = the trainee's return):
 //   extra = termination_case (1–7), confrontation (0/1, cases 5–7), min_distance_m,
 //   trainee_lock_ticks (ticks the trainer spent inside the trainee's cone).
@@ -87,7 +93,10 @@ inline constexpr int kDogfightActionDim = 4;
 inline constexpr int kDroneObsDim = 8;  // per drone: position 3, velocity 3, yaw, health
 
 /// Indices of the fields in the dogfight spec.
-enum DogfightField { kSelf = 0, kOpponent, kNumDogfightFields };
+enum DogfightField { kSelf = 0, kOpponent, kSetpoint, kNumDogfightFields };  // kSetpoint: obs.setpoints
+inline constexpr int kSetpointObsDim = 4;  // velocity set-point 3, yaw set-point offset 1
+/// Observation floats per agent: 16, or 20 with obs.setpoints.
+int DogfightObsDim(const DogfightConfig& config);
 /// Indices of the extra episode statistics.
 enum DogfightStat { kCaseStat = 0, kConfrontationStat, kMinDistanceStat, kLockTicksStat };
 
@@ -119,6 +128,14 @@ bool InsideCone(const Eigen::Vector3d& apex, const Eigen::Vector3d& axis,
                 const Eigen::Vector3d& target, double length_m, double radius_m);
 /// The cone axis of a drone with attitude `q_WB` (unit; heading: horizontal).
 Eigen::Vector3d ConeAxisOf(ConeAxis axis, const Eigen::Quaterniond& q_WB);
+
+/// The aim potential of drone s against drone o (aim_shaping): scale · (cos ATA_s −
+/// cos ATA_o) / 2, ATA_s = the angle between s's cone axis and the line from s to o (the
+/// antenna-train angle of air-combat scoring), ATA_o = o's towards s. In [−scale, scale]:
+/// +scale with o straight ahead of s and s straight behind o, 0 head-on or side by side;
+/// antisymmetric (o's potential is the negative). 0 for coincident or non-finite positions.
+double AimPotential(const Eigen::Vector3d& p_s, const Eigen::Vector3d& axis_s,
+                    const Eigen::Vector3d& p_o, const Eigen::Vector3d& axis_o, double scale);
 
 /// The env spec (card) of a dogfight env with `config` (validates it).
 EnvSpec MakeEnvSpec(const DogfightConfig& config);
@@ -182,6 +199,8 @@ class DogfightEnv final : public Env {
  private:
   void StartEpisode();
   void UpdateAlpha();
+  // The trainee's AimPotential now (0 when aim shaping is off).
+  double TraineeAimPotential() const;
   // One 50 Hz tick with the held actions: set-points, physics, crashes, locks, the
   // termination case and this tick's rewards (added to rewards_). Returns the case.
   Termination Tick();

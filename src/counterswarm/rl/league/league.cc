@@ -51,6 +51,11 @@ void LeagueConfig::Validate() const {
   league.Validate();
   sac.Validate();
   env.Validate();
+  // Potential-based shaping keeps the optimal policy only under the learner's own discount.
+  ThrowUnless(env.aim_shaping.scale == 0.0 || env.aim_shaping.gamma == sac.gamma,
+              "env.aim_shaping.gamma ({}) must equal sac.gamma ({}) when env.aim_shaping.scale "
+              "> 0: the shaping is potential-based only under the learner's discount",
+              env.aim_shaping.gamma, sac.gamma);
 }
 
 std::string TraineeName(int generation, int trainee, int trainees) {

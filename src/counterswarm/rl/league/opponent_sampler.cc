@@ -42,8 +42,9 @@ double OpponentSampler::WindowProbability(int g) const {
 }
 
 int OpponentSampler::Draw(Rng& rng) const {
-  // No draw at all for s = 0, so that leagues without the option keep their random stream.
-  if (latest_share_ > 0 && rng.Uniform() < latest_share_) return last_;
+  // No draw for s = 0, nor when the window is generation n−1 alone (generation 1, δ = 1),
+  // where the share changes nothing: such generations keep the random stream of s = 0.
+  if (latest_share_ > 0 && first_ < last_ && rng.Uniform() < latest_share_) return last_;
   const int span = last_ - first_ + 1;
   if (sampling_ == Sampling::kUniform || span == 1) {
     return first_ + static_cast<int>(rng.UniformInt(static_cast<uint64_t>(span)));

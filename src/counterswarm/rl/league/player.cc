@@ -6,6 +6,7 @@
 
 #include "counterswarm/baselines/dogfight_pilot.h"
 #include "counterswarm/common/check.h"
+#include "counterswarm/env/dogfight/dogfight_env.h"
 #include "counterswarm/io/checkpoint.h"
 #include "counterswarm/rl/sac/sac.h"
 
@@ -28,15 +29,16 @@ class RandomPlayer final : public Player {
 class ScriptedPlayer final : public Player {
  public:
   ScriptedPlayer(const env::dogfight::DogfightConfig& env, std::string name)
-      : name_(std::move(name)), pilot_(env) {}
+      : name_(std::move(name)), pilot_(env), obs_dim_(env::dogfight::DogfightObsDim(env)) {}
   const std::string& name() const override { return name_; }
   void Act(std::span<const float> obs, int64_t n, Rng&, std::span<float> actions) override {
-    pilot_.ActBatch(obs, n, actions);
+    pilot_.ActBatch(obs, n, actions, obs_dim_);
   }
 
  private:
   std::string name_;
   baselines::DogfightPilot pilot_;
+  int obs_dim_;
 };
 
 class ActorPlayer final : public Player {
