@@ -96,7 +96,7 @@ double AimPotential(const Eigen::Vector3d& p_s, const Eigen::Vector3d& axis_s,
 }
 
 int DogfightObsDim(const DogfightConfig& config) {
-  return 2 * kDroneObsDim + (config.obs.setpoints ? kSetpointObsDim : 0);
+  return static_cast<int>(MakeEnvSpec(config).obs_numbers());  // the spec is the one source
 }
 
 EnvSpec MakeEnvSpec(const DogfightConfig& config) {

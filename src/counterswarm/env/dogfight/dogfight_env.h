@@ -95,7 +95,7 @@ inline constexpr int kDroneObsDim = 8;  // per drone: position 3, velocity 3, ya
 /// Indices of the fields in the dogfight spec.
 enum DogfightField { kSelf = 0, kOpponent, kSetpoint, kNumDogfightFields };  // kSetpoint: obs.setpoints
 inline constexpr int kSetpointObsDim = 4;  // velocity set-point 3, yaw set-point offset 1
-/// Observation floats per agent: 16, or 20 with obs.setpoints.
+/// Observation floats per agent (the spec's fields summed): 16, or 20 with obs.setpoints.
 int DogfightObsDim(const DogfightConfig& config);
 /// Indices of the extra episode statistics.
 enum DogfightStat { kCaseStat = 0, kConfrontationStat, kMinDistanceStat, kLockTicksStat };
