@@ -50,10 +50,10 @@
 // gains are high, and a set-point that runs ahead of the drone winds up. The gains are set
 // for a damped response (a 90° turn settles within 5° in 1.5 s with 10° overshoot, inside
 // the cone's 15° half-angle; the approach overshoots its 8 m/s by 0.1 m/s — tested), and
-// the turn-rate cap keeps the yaw set-point close to the heading, which matters beyond
-// damping: the cascade tilts in the CURRENT heading frame but holds the SET-POINT heading,
-// so a yaw set-point e rad ahead of the heading turns the thrust by e (a naive pilot that
-// turns the set-point at the action's full 250°/s flies sideways or backwards).
+// the turn-rate cap keeps the yaw set-point from winding up ahead of the heading. (It once
+// mattered beyond damping: the cascade used to tilt in the current heading frame, so a
+// set-point ahead of the heading turned the thrust too; it now tilts in the set-point's
+// frame, docs/control.md, and a headless velocity holds its direction while the drone turns.)
 #pragma once
 
 #include <cstdint>
