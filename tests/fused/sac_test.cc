@@ -178,6 +178,37 @@ TEST(FusedSac, TemperatureAndTargetsStep) {
   EXPECT_EQ(fixed.log_alpha(), 0.f);
 }
 
+// A schedule's factor scales every Adam step: half the rate halves α's first step (Adam's
+// first step is lr·sign), and a zero rate leaves the actor and the critics where they are.
+TEST(FusedSac, TheLearningRateScaleMultipliesEveryStep) {
+  const SacConfig c = Small();
+  const Data d = MakeData(c, 20, 1);
+  SacLearner half(c);
+  half.InitParams(4);
+  half.set_lr_scale(0.5);
+  const float before = half.log_alpha();
+  half.Update(d.batch, d.eps_next.data(), d.eps_cur.data());
+  EXPECT_NEAR(std::abs(half.log_alpha() - before), 0.5 * c.alpha_lr, 1e-6);
+  SacLearner frozen(c);
+  frozen.InitParams(4);
+  const std::vector<float> actor(frozen.actor_params(),
+                                 frozen.actor_params() + frozen.actor_table().size());
+  const std::vector<float> critics(frozen.critic_params(),
+                                   frozen.critic_params() + frozen.critic_table().size());
+  frozen.set_lr_scale(0.0);
+  frozen.Update(d.batch, d.eps_next.data(), d.eps_cur.data());
+  for (size_t j = 0; j < actor.size(); ++j) ASSERT_EQ(frozen.actor_params()[j], actor[j]);
+  for (size_t j = 0; j < critics.size(); ++j) ASSERT_EQ(frozen.critic_params()[j], critics[j]);
+  EXPECT_EQ(frozen.log_alpha(), 0.f);
+  // ... while the full rate moves them.
+  SacLearner full(c);
+  full.InitParams(4);
+  full.Update(d.batch, d.eps_next.data(), d.eps_cur.data());
+  EXPECT_NE(full.actor_params()[0], actor[0]);
+  EXPECT_THROW(full.set_lr_scale(1.5), Error);
+  EXPECT_THROW(full.set_lr_scale(-0.1), Error);
+}
+
 TEST(FusedSac, NoScratchGrowthAfterTheFirstUpdateAndRowOrderOnlyRounds) {
   const SacConfig c = Small();
   SacLearner learner(c);

@@ -108,6 +108,12 @@ void SacLearner::RefreshCopies() {
   RefreshCopiesTiled(qf2_, critic_params_.data(), critic_copies_.data());
 }
 
+void SacLearner::set_lr_scale(double scale) {
+  ThrowUnless(scale >= 0 && scale <= 1, "fused SAC: the learning-rate scale must be in [0, 1], got {}",
+              scale);
+  lr_scale_ = scale;
+}
+
 void SacLearner::Reserve(int64_t n) {
   if (n <= capacity_) return;
   capacity_ = n;
@@ -344,7 +350,7 @@ SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const floa
   st.qf2_loss = l2 / static_cast<double>(n);
   st.critic_loss = st.qf1_loss + st.qf2_loss;
   st.qf1_mean = qsum / static_cast<double>(n);
-  critic_adam_.Step(critic_params_.data(), critic_grad_.data(), config_.critic_lr,
+  critic_adam_.Step(critic_params_.data(), critic_grad_.data(), lr_scale_ * config_.critic_lr,
                     config_.adam_eps);
   RefreshCopiesTiled(qf1_, critic_params_.data(), critic_copies_.data());
   RefreshCopiesTiled(qf2_, critic_params_.data(), critic_copies_.data());
@@ -359,7 +365,7 @@ SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const floa
   }
   st.actor_loss = loss / static_cast<double>(n);
   st.log_pi = lp / static_cast<double>(n);
-  actor_adam_.Step(actor_params_.data(), actor_grad_.data(), config_.actor_lr,
+  actor_adam_.Step(actor_params_.data(), actor_grad_.data(), lr_scale_ * config_.actor_lr,
                    config_.adam_eps);
   RefreshCopiesTiled(actor_, actor_params_.data(), actor_copies_.data());
 
@@ -370,7 +376,7 @@ SacStats SacLearner::Update(const SacBatch& b, const float* eps_next, const floa
     const double m = s / static_cast<double>(n);
     st.alpha_loss = -double{log_alpha_} * m;
     const float g = static_cast<float>(-m);
-    alpha_adam_.Step(&log_alpha_, &g, config_.alpha_lr, config_.adam_eps);
+    alpha_adam_.Step(&log_alpha_, &g, lr_scale_ * config_.alpha_lr, config_.adam_eps);
   }
 
   // 5. Polyak averaging of the targets (padding is 0 in both buffers and stays 0).

@@ -118,6 +118,11 @@ class SacLearner {
   /// Call after writing actor or critic parameters from outside.
   void RefreshCopies();
 
+  /// Multiplies all three learning rates of the following updates (a schedule's factor;
+  /// 1 = the config's rates). Throws Error outside [0, 1].
+  void set_lr_scale(double scale);
+  double lr_scale() const { return lr_scale_; }
+
   Adam& actor_adam() { return actor_adam_; }
   Adam& critic_adam() { return critic_adam_; }
   Adam& alpha_adam() { return alpha_adam_; }
@@ -193,6 +198,7 @@ class SacLearner {
   std::vector<float> actor_copies_, critic_copies_;
   std::vector<float> actor_grad_, critic_grad_;
   float log_alpha_ = 0;
+  double lr_scale_ = 1.0;
   Adam actor_adam_, critic_adam_, alpha_adam_;
   OwnPool pool_;
   std::vector<Worker> workers_;

@@ -156,6 +156,32 @@ TEST(League, TheScriptedPilotJoinsGenerationZeroOnlyWhenAsked) {
   EXPECT_EQ(sum(Column(dir.path() / "without" / g1, "scripted_episodes")), 0.0);
 }
 
+// league.final_lr_fraction: the rates fall linearly over each generation and start again
+// at full rate in the next; the default keeps them constant.
+TEST(League, TheLearningRatesFallOverEachGenerationToTheFinalFraction) {
+  counterswarm::testing::TempDir dir;
+  LeagueConfig annealed = Tiny(2);
+  annealed.league.final_lr_fraction = 0.2;
+  annealed.league.metrics_every_episodes = 2;
+  RunLeague(annealed, dir.path() / "annealed", false, "test", false);
+  RunLeague(Tiny(1), dir.path() / "constant", false, "test", false);
+  for (const char* g : {"g1", "g2"}) {
+    const fs::path metrics = dir.path() / "annealed/generations" / g / "metrics.csv";
+    const auto scale = Column(metrics, "lr_scale");
+    const auto steps = Column(metrics, "env_steps");
+    ASSERT_GE(scale.size(), 3u) << g;
+    EXPECT_GT(scale.front(), 0.5) << g;
+    for (size_t i = 0; i < scale.size(); ++i) {
+      // The scale of a row's last tick, taken before that tick: env_steps − num_envs (4).
+      EXPECT_NEAR(scale[i], 1.0 - 0.8 * (steps[i] - 4) / 3000.0, 1e-6) << g << " row " << i;
+    }
+    EXPECT_LT(scale.back(), 0.25) << g;
+  }
+  for (double s : Column(dir.path() / "constant/generations/g1/metrics.csv", "lr_scale")) {
+    EXPECT_EQ(s, 1.0);
+  }
+}
+
 // A kill after the last checkpoint of a generation but before it was frozen: --resume
 // continues from latest.ckpt (no metrics row twice) and freezes the same networks.
 TEST(League, ResumesAGenerationKilledBeforeItWasFrozen) {
@@ -187,6 +213,12 @@ TEST(League, BadConfigsAreRefusedBeforeTraining) {
   c.env.generations.clear();
   EXPECT_THROW(RunLeague(c, dir.path() / "b", false, "t", false), Error);
   EXPECT_FALSE(fs::exists(dir.path() / "b" / "league.json"));
+  c = Tiny(1);
+  c.league.final_lr_fraction = -0.5;
+  EXPECT_NE(testing::ErrorOf([&] { RunLeague(c, dir.path() / "e", false, "t", false); })
+                .find("league.final_lr_fraction must be in [0, 1], got -0.5"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir.path() / "e" / "league.json"));
   c = Tiny(1);
   c.env.aim_shaping.scale = 5.0;
   c.env.aim_shaping.gamma = 0.95;  // sac.gamma = 0.99

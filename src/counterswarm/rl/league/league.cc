@@ -38,6 +38,8 @@ void LeagueOptions::Validate() const {
   ParseSampling(opponent_sampling);
   ThrowUnless(latest_share >= 0 && latest_share <= 1,
               "league.latest_share must be in [0, 1], got {}", latest_share);
+  ThrowUnless(final_lr_fraction >= 0 && final_lr_fraction <= 1,
+              "league.final_lr_fraction must be in [0, 1], got {}", final_lr_fraction);
   ThrowUnless(metrics_every_episodes >= 1, "league.metrics_every_episodes must be >= 1, got {}",
               metrics_every_episodes);
   ThrowUnless(checkpoint_interval_env_steps >= 1,
@@ -92,7 +94,7 @@ class GenerationTraining final : public Algorithm {
   std::vector<std::string> MetricColumns() const override {
     std::vector<std::string> c = sac_->MetricColumns();
     c.insert(c.end(), {"generation", "opponent_generation", "row_episodes", "scripted_episodes",
-                       "confrontations", "confrontation_win_rate"});
+                       "confrontations", "confrontation_win_rate", "lr_scale"});
     for (const char* k : kCaseColumns) c.push_back(k);
     return c;
   }
@@ -108,6 +110,9 @@ class GenerationTraining final : public Algorithm {
       for (int e = 0; e < sac_->batch().num_envs(); ++e) {
         static_cast<DogfightEnv&>(sac_->batch().env(e)).set_training_step(sac_->env_steps());
       }
+      // A function of the generation's env steps, so --resume continues the same schedule.
+      const double progress = static_cast<double>(sac_->env_steps()) / static_cast<double>(total);
+      sac_->learner().set_lr_scale(1.0 - (1.0 - options_.final_lr_fraction) * progress);
       sac_->RunTicks(1);
       for (auto& [t, ep] : sac_->TakeFinishedEpisodes()) {
         const int c = static_cast<int>(ep.extra[env::dogfight::kCaseStat]);
@@ -136,6 +141,7 @@ class GenerationTraining final : public Algorithm {
     row->Set("confrontations", static_cast<double>(confrontations));
     row->Set("confrontation_win_rate",
              confrontations > 0 ? static_cast<double>(confrontation_wins) / confrontations : NAN);
+    row->Set("lr_scale", sac_->learner().lr_scale());
     for (int k = 0; k < 7; ++k) row->Set(kCaseColumns[k], static_cast<double>(cases[k]));
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return {sac_->env_steps() - env0, sac_->agent_steps() - agent0, s, 0.0};

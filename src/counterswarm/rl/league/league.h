@@ -45,6 +45,9 @@ struct LeagueOptions {
   // Beyond the thesis: the scripted pilot (baselines/) joins generation 0 beside the random
   // actor as a training opponent (generation 0 is then either, equally often).
   bool scripted_opponent = false;
+  // Beyond the thesis (constant rates, SB3's default): the SAC learning rates fall linearly
+  // over each generation's steps from sac.*_lr to this fraction of them (1 = constant).
+  double final_lr_fraction = 1.0;
   int64_t metrics_every_episodes = 100;       // a metrics row every this many episodes
   int64_t checkpoint_interval_env_steps = 200'000;  // periodic checkpoints (latest: every row)
   int env_threads = 1;                        // threads stepping the arenas
@@ -60,6 +63,7 @@ struct LeagueOptions {
     v("latest_share", latest_share);
     v("inherit_alpha", inherit_alpha);
     v("scripted_opponent", scripted_opponent);
+    v("final_lr_fraction", final_lr_fraction);
     v("metrics_every_episodes", metrics_every_episodes);
     v("checkpoint_interval_env_steps", checkpoint_interval_env_steps);
     v("env_threads", env_threads);
